@@ -1,0 +1,366 @@
+"""The compressible unsteady vortex-lattice method (UVLM) for a thin profile.
+
+Non-dimensional core: chord ``c = 1``, free stream ``U = 1``, time in chords
+travelled ``s = U t / c`` (semichords are ``2 s``). The profile lies on ``0 <= x <= 1``
+with the leading edge at ``x = 0``.
+
+Time marching (Hernandes & Soviero, numerical model): layer ``k = 1, 2, ...`` of
+dipole panels with unknown potential jumps ``dmu^k`` is created at ``(k - 1) dt``;
+the boundary condition is enforced at the midpoint of its step,
+``t_k = (k - 1/2) dt``, where layer ``k - m`` has age ``(m + 1/2) dt``. The normal
+velocity induced by all layers must cancel the effective incidence:
+
+``A_0 dmu^k = -alpha_eff(t_k) - sum_{m>=1} A_m dmu^{k-m}``,
+
+with ``A_0`` carrying the piston term (paper Eq. 8) and, in supersonic flow, the
+persistent local Ackeret term acting on the cumulative circulation. In subsonic
+flow the trailing-edge node of every layer is a free vortex convected from the
+trailing edge (the wake, Kutta condition).
+
+Loads (paper Eq. 4, non-dimensional): ``dcp = 2 (d mu/dt + d mu/dx)`` with
+``mu`` the cumulative potential jump; ``d mu/dt`` of a panel is its newest
+increment over ``dt``; ``d mu/dx`` is centred in subsonic flow (node values are
+averages of the adjacent panels, 0 at the leading edge, the last panel's value at
+the trailing edge) and upwind in supersonic flow, so that in both
+``integral d mu/dx dx`` is the trailing-edge potential jump.
+``dcp`` is positive for lift, moments are positive nose-up.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+import scipy.linalg as sla
+
+from .history import DirectHistory, DyadicFFTHistory
+from .kernels import piston_self_downwash, supersonic_local_factor
+from .lattice import Lattice, dense_influence, layer_influence
+
+__all__ = ["CompressibleUVLM", "SolverResult", "StepLoads", "SONIC_BAND"]
+
+#: Mach numbers with ``|M - 1| < SONIC_BAND`` are refused: there the linearised
+#: theory is invalid (transonic flow), the Prandtl-Glauert / Ackeret factors exceed
+#: ``1/sqrt(2 * SONIC_BAND) ~ 7`` and the subsonic transient (the trailing-edge wave
+#: travels upstream at ``a - U``) lasts longer than ``1/SONIC_BAND`` = 100 chords.
+SONIC_BAND = 0.01
+
+_METHODS = ("fast", "direct")
+
+
+@dataclass(frozen=True)
+class StepLoads:
+    """Loads of one time step, at its midpoint.
+
+    Attributes
+    ----------
+    s : float
+        Chords travelled at the step midpoint ``(k - 1/2) dt`` [chords].
+    cl, cm_le, cm_c4, ch : float
+        Lift, moment about the leading edge and the quarter chord (nose-up
+        positive, per ``c^2``) and flap hinge moment (trailing edge up positive,
+        per ``c^2``; 0 without a hinge) [-].
+    dcp : numpy.ndarray
+        Lifting pressure jump at the control points, shape ``(n_panels,)`` [-].
+    """
+
+    s: float
+    cl: float
+    cm_le: float
+    cm_c4: float
+    ch: float
+    dcp: np.ndarray
+
+
+@dataclass(frozen=True)
+class SolverResult:
+    """Time histories of a whole run (time on the first axis).
+
+    Attributes
+    ----------
+    s : numpy.ndarray
+        Chords travelled at the step midpoints, shape ``(n_steps,)`` [chords].
+    cl, cm_le, cm_c4, ch : numpy.ndarray
+        Lift, leading-edge and quarter-chord moments (nose-up positive) and hinge
+        moment (trailing edge up positive), each shape ``(n_steps,)`` [-].
+    dcp : numpy.ndarray
+        Lifting pressure jump at the control points, ``(n_steps, n_panels)`` [-].
+    control_points : numpy.ndarray
+        ``x/c`` of the control points, shape ``(n_panels,)`` [-].
+    mach, dt : float
+        Mach number [-] and time step [chords].
+    """
+
+    s: np.ndarray
+    cl: np.ndarray
+    cm_le: np.ndarray
+    cm_c4: np.ndarray
+    ch: np.ndarray
+    dcp: np.ndarray
+    control_points: np.ndarray
+    mach: float
+    dt: float
+    meta: dict = field(default_factory=dict)
+
+
+def _check_mach(mach) -> float:
+    if isinstance(mach, bool) or not isinstance(mach, (int, float, np.floating, np.integer)):
+        raise TypeError(f"mach must be a real number, got {type(mach).__name__}")
+    mach = float(mach)
+    if not math.isfinite(mach) or mach < 0.0:
+        raise ValueError(f"mach must be finite and >= 0, got {mach}")
+    if abs(mach - 1.0) < SONIC_BAND:
+        raise ValueError(
+            f"mach = {mach} is transonic: the linearised solver needs 0 <= M <= "
+            f"{1 - SONIC_BAND} or M >= {1 + SONIC_BAND}"
+        )
+    return mach
+
+
+class CompressibleUVLM:
+    """Compressible unsteady vortex-lattice solver of a thin profile.
+
+    Parameters
+    ----------
+    mach : float
+        Free-stream Mach number, ``0 <= M <= 0.99`` (``M = 0`` is the exact
+        incompressible limit) or ``M >= 1.01`` [-].
+    n_panels : int
+        Number of equal chordwise panels, ``>= 2`` [-].
+    dt : float
+        Time step in chords travelled, ``U dt / c > 0`` [chords].
+    method : {"fast", "direct"}, optional
+        History sum: ``"fast"`` (dyadic FFT blocking, the default) or ``"direct"``
+        (the plain ``O(n^2 K^2)`` sum, kept as the reference). Both give the
+        same numbers up to round-off.
+    hinge : float, optional
+        Flap hinge position ``x_h / c`` in ``(0, 1)`` for the hinge moment [-].
+    wake_lag : float, optional
+        Where the trailing-edge vortex of a layer of lag ``m`` sits in subsonic flow:
+        ``x = 1 + (m + wake_lag) dt``. The default 0 is the paper's sequence: the
+        trailing-edge vortex is bound at the trailing edge when its layer is solved
+        and is shed at ``U`` during the following step. ``0.5`` convects it from the
+        creation of its layer instead (half a step further); it roughly doubles the
+        discretisation error of the lift at ``n = 100`` [steps].
+
+    Examples
+    --------
+    >>> sol = CompressibleUVLM(mach=0.5, n_panels=100, dt=0.005)
+    >>> res = sol.run(np.full((200, 100), 0.01))   # step of 0.01 rad
+    >>> res.cl[0] / 0.01                            # piston value 4/M
+    8.0...
+
+    References
+    ----------
+    F. Hernandes and P. A. O. Soviero, "Compressible unsteady vortex lattice method
+    for arbitrary two-dimensional motion of thin profiles", Eqs. (1)-(8).
+    """
+
+    def __init__(
+        self,
+        mach: float,
+        n_panels: int = 100,
+        dt: float = 0.005,
+        *,
+        method: str = "fast",
+        hinge: float | None = None,
+        wake_lag: float = 0.0,
+    ):
+        self.mach = _check_mach(mach)
+        if isinstance(n_panels, bool) or not isinstance(n_panels, (int, np.integer)):
+            raise TypeError(f"n_panels must be an integer, got {type(n_panels).__name__}")
+        if n_panels < 2:
+            raise ValueError(f"n_panels must be >= 2, got {n_panels}")
+        self.n_panels = int(n_panels)
+        dt = float(dt)
+        if not math.isfinite(dt) or dt <= 0.0:
+            raise ValueError(f"dt must be finite and > 0 [chords travelled], got {dt}")
+        self.dt = dt
+        if method not in _METHODS:
+            raise ValueError(f"method must be one of {_METHODS}, got {method!r}")
+        self.method = method
+        if hinge is not None:
+            hinge = float(hinge)
+            if not (0.0 < hinge < 1.0):
+                raise ValueError(f"hinge must be in (0, 1) [x/c], got {hinge}")
+        self.hinge = hinge
+        self.wake_lag = float(wake_lag)
+        if not (0.0 <= self.wake_lag <= 1.0):
+            raise ValueError(f"wake_lag must be in [0, 1] [steps], got {wake_lag}")
+
+        self.lattice = Lattice(self.n_panels)
+        n, h = self.n_panels, self.lattice.h
+        self.supersonic = self.mach > 1.0
+        # matrix of the solve: newest layer (age dt/2) + piston (+ local Ackeret term)
+        a0 = dense_influence(*self._influence(np.array([0])))[0]
+        a0[np.diag_indices(n)] += piston_self_downwash(self.mach, dt)
+        if self.supersonic:
+            q = supersonic_local_factor(self.mach, h)
+            self._local = q * (np.eye(n) - np.eye(n, k=-1))
+            a0 += self._local
+        else:
+            self._local = None
+        self._lu = sla.lu_factor(a0)
+        x = self.lattice.control_points
+        edges = self.lattice.nodes
+        # quadrature weights of the moments (dcp is constant on each panel)
+        self._w_le = -(edges[1:] ** 2 - edges[:-1] ** 2) / 2.0
+        if hinge is None:
+            self._w_hinge = np.zeros(n)
+        else:
+            lo = np.maximum(edges[:-1], hinge) - hinge
+            hi = np.maximum(edges[1:], hinge) - hinge
+            self._w_hinge = -(hi**2 - lo**2) / 2.0
+        self._x = x
+        history_cls = DirectHistory if method == "direct" else DyadicFFTHistory
+        self._history = history_cls(self._influence, n)
+        self.reset()
+
+    # ------------------------------------------------------------------ set-up
+    def _influence(self, lags: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        lags = np.asarray(lags, dtype=float)
+        ages = (lags + 0.5) * self.dt
+        wake = None if self.supersonic else 1.0 + (lags + self.wake_lag) * self.dt
+        return layer_influence(self.lattice, self.mach, ages, wake)
+
+    @property
+    def control_points(self) -> np.ndarray:
+        """``x/c`` of the collocation points, shape ``(n_panels,)`` [-]."""
+        return self._x.copy()
+
+    @property
+    def step_count(self) -> int:
+        """Number of steps taken since the last reset [-]."""
+        return self._k
+
+    def reset(self) -> None:
+        """Return to the undisturbed state (no layers, time 0)."""
+        self._history.reset()
+        self._mu = np.zeros(self.n_panels)
+        self._k = 0
+
+    # ------------------------------------------------------------------ marching
+    def step(self, incidence) -> StepLoads:
+        """Advance one time step.
+
+        Parameters
+        ----------
+        incidence : array_like
+            Effective local angle of attack at the control points at this step's
+            midpoint, shape ``(n_panels,)`` or a scalar for a uniform value [rad]
+            (an upwash gust ``w_g`` enters as ``w_g / U``).
+
+        Returns
+        -------
+        StepLoads
+            The loads at this step's midpoint.
+        """
+        alpha = np.asarray(incidence, dtype=float)
+        if alpha.ndim == 0:
+            alpha = np.full(self.n_panels, float(alpha))
+        if alpha.shape != (self.n_panels,):
+            raise ValueError(
+                f"incidence must have shape ({self.n_panels},) or be a scalar, got {alpha.shape}"
+            )
+        if not np.all(np.isfinite(alpha)):
+            raise ValueError("incidence must be finite (got NaN or inf)")
+        return self._step(alpha)
+
+    def _step(self, alpha: np.ndarray) -> StepLoads:
+        rhs = -alpha - self._history.pending()
+        if self._local is not None:
+            rhs -= self._local @ self._mu
+        dmu = sla.lu_solve(self._lu, rhs, check_finite=False)
+        self._history.push(dmu)
+        self._mu += dmu
+        self._k += 1
+        return self._loads(dmu)
+
+    def _loads(self, dmu: np.ndarray) -> StepLoads:
+        mu = self._mu
+        h = self.lattice.h
+        if self.supersonic:
+            # upwind: the jump at node i belongs to panel i (information only travels
+            # downstream; the same discretisation as the local Ackeret term)
+            dmu_dx = np.diff(mu, prepend=0.0) / h
+        else:
+            # centred: node values are the averages of the adjacent panels, 0 at the
+            # leading edge and the last panel's value at the trailing edge
+            nodal = np.empty(self.n_panels + 1)
+            nodal[0] = 0.0
+            nodal[1:-1] = 0.5 * (mu[:-1] + mu[1:])
+            nodal[-1] = mu[-1]
+            dmu_dx = np.diff(nodal) / h
+        dcp = 2.0 * (dmu / self.dt + dmu_dx)
+        cl = float(dcp.sum() * h)
+        cm_le = float(dcp @ self._w_le)
+        return StepLoads(
+            s=(self._k - 0.5) * self.dt,
+            cl=cl,
+            cm_le=cm_le,
+            cm_c4=cm_le + 0.25 * cl,
+            ch=float(dcp @ self._w_hinge),
+            dcp=dcp,
+        )
+
+    def run(self, incidence, *, progress: bool = False) -> SolverResult:
+        """Run a whole time history from the undisturbed state.
+
+        Parameters
+        ----------
+        incidence : array_like
+            Effective local angle of attack at the control points at the step
+            midpoints ``s_k = (k - 1/2) dt``, shape ``(n_steps, n_panels)``, or
+            ``(n_steps,)`` for an incidence uniform over the chord [rad]. A step in
+            ``alpha`` is a constant array, a gust ``w_g`` is ``w_g / U``, pitch
+            about ``x_p`` is ``alpha + alpha_dot (x - x_p) / U``.
+        progress : bool, optional
+            Show a progress bar.
+
+        Returns
+        -------
+        SolverResult
+            Loads at every step midpoint.
+        """
+        alpha = np.asarray(incidence, dtype=float)
+        if alpha.ndim == 1:
+            alpha = np.repeat(alpha[:, None], self.n_panels, axis=1)
+        if alpha.ndim != 2 or alpha.shape[1] != self.n_panels or alpha.shape[0] < 1:
+            raise ValueError(
+                "incidence must have shape (n_steps, n_panels) = (n_steps, "
+                f"{self.n_panels}) or (n_steps,), got {np.shape(incidence)}"
+            )
+        if not np.all(np.isfinite(alpha)):
+            raise ValueError("incidence must be finite (got NaN or inf)")
+        self.reset()
+        n_steps = alpha.shape[0]
+        cl = np.empty(n_steps)
+        cm_le = np.empty(n_steps)
+        ch = np.empty(n_steps)
+        dcp = np.empty((n_steps, self.n_panels))
+        steps = range(n_steps)
+        if progress:
+            from tqdm.auto import tqdm
+
+            steps = tqdm(steps, desc=f"UVLM M={self.mach:g} n={self.n_panels}", leave=False)
+        for k in steps:
+            out = self._step(alpha[k])
+            cl[k], cm_le[k], ch[k] = out.cl, out.cm_le, out.ch
+            dcp[k] = out.dcp
+        return SolverResult(
+            s=(np.arange(n_steps) + 0.5) * self.dt,
+            cl=cl,
+            cm_le=cm_le,
+            cm_c4=cm_le + 0.25 * cl,
+            ch=ch,
+            dcp=dcp,
+            control_points=self.control_points,
+            mach=self.mach,
+            dt=self.dt,
+            meta={"n_panels": self.n_panels, "method": self.method, "hinge": self.hinge},
+        )
+
+    def steps_for(self, chords: float) -> int:
+        """Number of steps that cover ``chords`` chords travelled [-]."""
+        return max(1, int(round(chords / self.dt)))
