@@ -32,6 +32,11 @@ def _cmd_validate(args: argparse.Namespace) -> int:
     )
     print(format_table(checks))
     print(f"summary written to {Path(args.out) / 'summary.csv'}")
+    if args.markdown:
+        from .validation import format_markdown
+
+        Path(args.markdown).write_text(format_markdown(checks) + "\n")
+        print(f"markdown table written to {args.markdown}")
     return 0 if all(c.passed for c in checks) else 1
 
 
@@ -45,15 +50,26 @@ def _exact_indicial(kind: str, mach: float, s: np.ndarray) -> dict | None:
                 "cl": ref.supersonic_step_lift(s, mach),
                 "cm_le": ref.supersonic_step_moment_le(s, mach),
             }
-        return {"cl": ref.supersonic_gust_lift(s, mach), "cm_le": ref.supersonic_gust_moment_le(s, mach)}
+        return {
+            "cl": ref.supersonic_gust_lift(s, mach),
+            "cm_le": ref.supersonic_gust_moment_le(s, mach),
+        }
     if mach == 0.0:
         fn = ref.wagner if kind == "alpha" else ref.kussner
         return {"cl": 2 * np.pi * fn(s)}
     sel = s <= ref.lomax_validity_limit(mach)
     s_in = s[sel]
     if kind == "alpha":
-        return {"s": s_in, "cl": ref.lomax_step_lift(s_in, mach), "cm_le": ref.lomax_step_moment_le(s_in, mach)}
-    return {"s": s_in, "cl": ref.lomax_gust_lift(s_in, mach), "cm_le": ref.lomax_gust_moment_le(s_in, mach)}
+        return {
+            "s": s_in,
+            "cl": ref.lomax_step_lift(s_in, mach),
+            "cm_le": ref.lomax_step_moment_le(s_in, mach),
+        }
+    return {
+        "s": s_in,
+        "cl": ref.lomax_gust_lift(s_in, mach),
+        "cm_le": ref.lomax_gust_moment_le(s_in, mach),
+    }
 
 
 def _cmd_indicial(args: argparse.Namespace) -> int:
@@ -113,20 +129,33 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="reduced set of cases (CI)")
     p.add_argument("--cases", nargs="+", default=None, help="run only these cases")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--markdown", default=None, help="also write the table as Markdown")
     p.set_defaults(func=_cmd_validate)
 
     p = sub.add_parser("indicial", help="indicial (step) response per radian or per unit w_g/U")
     p.add_argument("--mach", type=float, required=True, help="Mach number (0 <= M < 1 or M > 1)")
-    p.add_argument("--input", choices=["alpha", "gust"], default="alpha",
-                   help="step in angle of attack or sharp-edged gust")
+    p.add_argument(
+        "--input",
+        choices=["alpha", "gust"],
+        default="alpha",
+        help="step in angle of attack or sharp-edged gust",
+    )
     p.add_argument("--panels", type=int, default=100, help="number of chordwise panels")
-    p.add_argument("--dt", type=_positive_float("--dt"), default=0.005,
-                   help="time step [chords travelled]")
-    p.add_argument("--chords", type=_positive_float("--chords"), default=5.0,
-                   help="length of the run [chords travelled]")
+    p.add_argument(
+        "--dt", type=_positive_float("--dt"), default=0.005, help="time step [chords travelled]"
+    )
+    p.add_argument(
+        "--chords",
+        type=_positive_float("--chords"),
+        default=5.0,
+        help="length of the run [chords travelled]",
+    )
     p.add_argument("--method", choices=["fast", "direct"], default="fast", help="history sum")
-    p.add_argument("--extrapolate", action="store_true",
-                   help="Richardson extrapolation from --panels, 2x and 4x (fixed U dt/h)")
+    p.add_argument(
+        "--extrapolate",
+        action="store_true",
+        help="Richardson extrapolation from --panels, 2x and 4x (fixed U dt/h)",
+    )
     p.add_argument("--out", required=True, help="output CSV (s_chords,cl,cm_le,cm_c4)")
     p.add_argument("--plot", default=None, help="also write a PNG with the exact reference")
     p.add_argument("--progress", action="store_true", help="show a progress bar")

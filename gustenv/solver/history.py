@@ -126,9 +126,11 @@ class DyadicFFTHistory:
         self._base = base
         self._store = _Storage(n)
         self._h = np.zeros((64, n))
-        # dense lags 1 .. base-1 for the direct part, stored reversed for tensordot
-        lags = np.arange(1, base)
-        self._dense_rev = dense_influence(*influence(lags))[::-1].copy() if base > 1 else None
+        # dense lags base-1 .. 1 side by side, (n, (base-1) n): the in-block sum is one
+        # matrix-vector product with the stacked recent layers
+        lags = np.arange(base - 1, 0, -1)
+        dense = dense_influence(*influence(lags)) if base > 1 else np.zeros((0, n, n))
+        self._dense_rev = np.ascontiguousarray(dense.transpose(1, 0, 2).reshape(n, -1))
         self._spectra: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
     def reset(self) -> None:
@@ -163,11 +165,8 @@ class DyadicFFTHistory:
         start = (k // self._base) * self._base
         out = self._h[k].copy()
         if k > start:
-            out += np.tensordot(
-                self._dense_rev[self._base - 1 - (k - start) :],
-                st.x[start:k],
-                axes=([0, 2], [0, 1]),
-            )
+            first = (self._base - 1 - (k - start)) * self._n
+            out += self._dense_rev[:, first:] @ st.x[start:k].ravel()
         return out
 
     def push(self, x: np.ndarray) -> None:

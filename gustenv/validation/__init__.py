@@ -13,7 +13,7 @@ from pathlib import Path
 from .cases import CASES
 from .checks import Check, write_summary
 
-__all__ = ["run_validation", "format_table", "CASES", "Check"]
+__all__ = ["run_validation", "format_table", "format_markdown", "CASES", "Check"]
 
 
 def run_validation(
@@ -70,4 +70,18 @@ def format_table(checks: list[Check]) -> str:
         )
     n_fail = sum(not c.passed for c in checks)
     lines.append(f"{len(checks) - n_fail} passed, {n_fail} failed")
+    return "\n".join(lines)
+
+
+def format_markdown(checks: list[Check]) -> str:
+    """Markdown table of the checks (for README and reports)."""
+    lines = [
+        "| case | quantity | value | error | tolerance | passed |",
+        "|---|---|---:|---:|---:|---|",
+    ]
+    for c in checks:
+        lines.append(
+            f"| {c.case} | {c.quantity} | {c.value:.4g} | {c.error:.3g} | {c.tolerance:.3g} | "
+            f"{'yes' if c.passed else '**no**'} |"
+        )
     return "\n".join(lines)

@@ -257,7 +257,7 @@ def fig8_supersonic_lift(out: Path, quick: bool) -> list[Check]:
                 ex["gust cm_le"],
             ],
         )
-    for a, name in zip(ax, ("cl / α [1/rad]", "cl / (w_g/U) [-]")):
+    for a, name in zip(ax, ("cl / α [1/rad]", "cl / (w_g/U) [-]"), strict=True):
         a.plot([], [], "k--", label="exact")
         a.set(xlabel="Ut/c", ylabel=name)
         a.legend(fontsize=8)
@@ -370,11 +370,12 @@ def wagner_kussner(out: Path, quick: bool) -> list[Check]:
     return checks
 
 
-def _harmonic(mach, n, dt, k, kind):
+def _harmonic(mach, n, dt, k, kind, periods=None):
     """Complex lift amplitude of a harmonic motion after the start-up transient."""
     omega = 2.0 * k
     period = 2 * np.pi / omega
-    periods = 4 if k < 0.3 else 5
+    if periods is None:
+        periods = 4 if k < 0.3 else 5
     sol = CompressibleUVLM(mach, n, dt)
     steps = sol.steps_for(periods * period)
     s = (np.arange(steps) + 0.5) * dt
@@ -420,7 +421,9 @@ def theodorsen_sears(out: Path, quick: bool) -> list[Check]:
                     3.0,
                 )
             )
-            rows.append((k, kind, abs(got), np.degrees(np.angle(got)), abs(ex), np.degrees(np.angle(ex))))
+            rows.append(
+                (k, kind, abs(got), np.degrees(np.angle(got)), abs(ex), np.degrees(np.angle(ex)))
+            )
     plt = _plt()
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
     kk = np.linspace(0.02, 1.2, 200)
@@ -477,14 +480,31 @@ def convergence(out: Path, quick: bool) -> list[Check]:
         derrs.append(max_relative_error(res.cl[sel], ref.lomax_step_lift(res.s[sel], mach)))
     checks = [
         # the LE square-root singularity limits the order to 1/2
-        Check.of("convergence", "observed order of the cl error in h, M=0.5", 0.5, order,
-                 abs(order - 0.5), 0.15),
-        Check.of("convergence", "cl error ratio n=400/n=100 (fixed U dt/h)", 0.5,
-                 errs[ns.index(200)] / errs[ns.index(50)] if quick else errs[3] / errs[1],
-                 errs[ns.index(200)] / errs[ns.index(50)] if quick else errs[3] / errs[1], 0.6),
+        Check.of(
+            "convergence",
+            "observed order of the cl error in h, M=0.5",
+            0.5,
+            order,
+            abs(order - 0.5),
+            0.15,
+        ),
+        Check.of(
+            "convergence",
+            "cl error ratio n=400/n=100 (fixed U dt/h)",
+            0.5,
+            errs[ns.index(200)] / errs[ns.index(50)] if quick else errs[3] / errs[1],
+            errs[ns.index(200)] / errs[ns.index(50)] if quick else errs[3] / errs[1],
+            0.6,
+        ),
         # the U dt / h ratio matters little between 0.25 and 1
-        Check.of("convergence", "spread of the cl error over U dt/h in [0.25, 1], n=100", 0,
-                 max(derrs) - min(derrs), max(derrs) - min(derrs), 0.015),
+        Check.of(
+            "convergence",
+            "spread of the cl error over U dt/h in [0.25, 1], n=100",
+            0,
+            max(derrs) - min(derrs),
+            max(derrs) - min(derrs),
+            0.015,
+        ),
     ]
     plt = _plt()
     fig, ax = plt.subplots(1, 2, figsize=(11, 4.2))
@@ -496,8 +516,11 @@ def convergence(out: Path, quick: bool) -> list[Check]:
     ax[1].set(xlabel="U dt / h (n = 100)", ylabel="max |cl/cl_Lomax - 1|", ylim=(0, None))
     _save(fig, out / "convergence.png")
     write_csv(out / "convergence_n.csv", ["n_panels", "max_rel_error_cl"], [np.array(ns), errs])
-    write_csv(out / "convergence_dt.csv", ["U_dt_over_h", "max_rel_error_cl"],
-              [np.array(ratios), np.array(derrs)])
+    write_csv(
+        out / "convergence_dt.csv",
+        ["U_dt_over_h", "max_rel_error_cl"],
+        [np.array(ratios), np.array(derrs)],
+    )
     return checks
 
 
@@ -510,31 +533,55 @@ def extrapolated(out: Path, quick: bool) -> list[Check]:
     for mach in machs:
         lo, hi = _lomax_window(mach)
         t0 = time.perf_counter()
-        ext = richardson_run(mach, inputs.step_alpha, hi + 0.01, n_panels=100, dt=0.005,
-                             window=(lo, hi))
+        ext = richardson_run(
+            mach, inputs.step_alpha, hi + 0.01, n_panels=100, dt=0.005, window=(lo, hi)
+        )
         wall = time.perf_counter() - t0
         sel = (ext.s >= lo) & (ext.s <= hi)
         exact = ref.lomax_step_lift(ext.s[sel], mach)
         err = max_relative_error(ext.cl[sel], exact)
-        checks.append(Check.of("extrapolated", f"max |cl/cl_lomax - 1|, Richardson, M={mach}",
-                               0, err, err, 0.01))
-        checks.append(Check.of("extrapolated", f"wall time [s], Richardson Lomax, M={mach}",
-                               30.0, wall, wall, 30.0))
+        checks.append(
+            Check.of(
+                "extrapolated", f"max |cl/cl_lomax - 1|, Richardson, M={mach}", 0, err, err, 0.01
+            )
+        )
+        checks.append(
+            Check.of(
+                "extrapolated", f"wall time [s], Richardson Lomax, M={mach}", 30.0, wall, wall, 30.0
+            )
+        )
         ax.plot(ext.s[sel], ext.cl[sel] / exact - 1, label=f"Richardson M={mach}")
         ax.plot(ext.runs[0].s[sel], ext.runs[0].cl[sel] / exact - 1, ":", label=f"n=100 M={mach}")
     # Theodorsen amplitude at M = 0 from n = 50, 100, 200 (harmonic pitch about c/4)
     for k in [0.5] if quick else [0.2, 0.5, 1.0]:
         t0 = time.perf_counter()
-        amps = [_harmonic(0.0, n, 0.5 / n, k, "pitch") for n in (50, 100, 200)]
+        # three periods (the amplitude of the last one is converged to 1e-5)
+        amps = [_harmonic(0.0, n, 0.5 / n, k, "pitch", periods=3) for n in (50, 100, 200)]
         p = np.clip(np.log2(abs(amps[0] - amps[1]) / abs(amps[1] - amps[2])), 0.2, 2.0)
         amp = amps[2] + (amps[2] - amps[1]) / (2**p - 1)
         wall = time.perf_counter() - t0
         ex = ref.theodorsen_harmonic_loads(k, pitch_amplitude=1.0, pivot=0.25).cl
         err = abs(abs(amp) / abs(ex) - 1)
-        checks.append(Check.of("extrapolated", f"|cl| rel. error, Richardson, pitch c/4, k={k}",
-                               abs(ex), abs(amp), err, 0.02))
-        checks.append(Check.of("extrapolated", f"wall time [s], Richardson Theodorsen, k={k}",
-                               30.0, wall, wall, 30.0))
+        checks.append(
+            Check.of(
+                "extrapolated",
+                f"|cl| rel. error, Richardson, pitch c/4, k={k}",
+                abs(ex),
+                abs(amp),
+                err,
+                0.02,
+            )
+        )
+        checks.append(
+            Check.of(
+                "extrapolated",
+                f"wall time [s], Richardson Theodorsen, k={k}",
+                30.0,
+                wall,
+                wall,
+                30.0,
+            )
+        )
     ax.set(xlabel="Ut/c", ylabel="cl / cl_Lomax - 1")
     ax.legend(fontsize=8)
     _save(fig, out / "extrapolated.png")
@@ -544,19 +591,35 @@ def extrapolated(out: Path, quick: bool) -> list[Check]:
 def steady_limits(out: Path, quick: bool) -> list[Check]:
     """Long-time limits: Prandtl-Glauert (subsonic) and Ackeret (supersonic) lift slopes."""
     checks = []
-    for mach in ([0.5] if quick else [0.3, 0.5]):
+    for mach in [0.5] if quick else [0.3, 0.5]:
         res = _indicial(mach, 100, 0.01, 40.0 if quick else 100.0)
         pg = ref.prandtl_glauert_lift_slope(mach)
         err = abs(res.cl[-1] / pg - 1)
         # the circulatory lift still lacks ~1 % (Wagner-like 1/s tail) at 40 chords
-        checks.append(Check.of("steady", f"cl/(2pi/beta) - 1 at Ut/c={res.s[-1]:.0f}, M={mach}",
-                               pg, res.cl[-1], err, 0.02))
+        checks.append(
+            Check.of(
+                "steady",
+                f"cl/(2pi/beta) - 1 at Ut/c={res.s[-1]:.0f}, M={mach}",
+                pg,
+                res.cl[-1],
+                err,
+                0.02,
+            )
+        )
     for mach in [1.5, 3.0]:
         res = _indicial(mach, 100, 0.01, mach / (mach - 1) + 0.5)
         ack = ref.ackeret_lift_slope(mach)
         err = abs(res.cl[-1] / ack - 1)
-        checks.append(Check.of("steady", f"cl/(4/beta) - 1 after Ut/c = M/(M-1), M={mach}",
-                               ack, res.cl[-1], err, 0.002))
+        checks.append(
+            Check.of(
+                "steady",
+                f"cl/(4/beta) - 1 after Ut/c = M/(M-1), M={mach}",
+                ack,
+                res.cl[-1],
+                err,
+                0.002,
+            )
+        )
     return checks
 
 

@@ -8,7 +8,14 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["Check", "write_csv", "harmonic_amplitude", "relative_error", "max_relative_error"]
+__all__ = [
+    "Check",
+    "write_csv",
+    "write_summary",
+    "harmonic_amplitude",
+    "relative_error",
+    "max_relative_error",
+]
 
 
 @dataclass(frozen=True)
@@ -77,7 +84,15 @@ def write_csv(path: Path, header: list[str], columns: list[np.ndarray]) -> None:
 
 
 def write_summary(path: Path, checks: list[Check]) -> None:
-    """Write ``summary.csv`` with columns ``case,quantity,reference,value,error,tolerance,passed``."""
+    """Write ``summary.csv``: columns ``case,quantity,reference,value,error,tolerance,passed``.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        Output file.
+    checks : list of Check
+        The rows.
+    """
     fields = ["case", "quantity", "reference", "value", "error", "tolerance", "passed"]
     with open(path, "w", newline="") as fh:
         writer = csv.DictWriter(fh, fieldnames=fields)
