@@ -304,6 +304,47 @@ class CompressibleUVLM:
             dcp=dcp,
         )
 
+    def steady(self, incidence) -> StepLoads:
+        """Steady state of the scheme for a constant incidence (the limit ``t -> inf``).
+
+        All layers are then infinitely old: the bound vortices induce the steady
+        compressible (Prandtl-Glauert, ``-beta / (2 pi dx)``) velocity in subsonic flow
+        and only the local Ackeret term in supersonic flow; the shed vortices are
+        infinitely far downstream; ``d mu / dt = 0``. The lift of a flat plate tends to
+        ``2 pi / beta`` (subsonic) or ``4 / beta`` (supersonic) as ``n -> inf``.
+
+        Parameters
+        ----------
+        incidence : array_like
+            Constant effective incidence at the control points, shape ``(n_panels,)``
+            or a scalar [rad].
+
+        Returns
+        -------
+        StepLoads
+            Steady loads (``s = inf``).
+        """
+        alpha = np.asarray(incidence, dtype=float)
+        if alpha.ndim == 0:
+            alpha = np.full(self.n_panels, float(alpha))
+        if alpha.shape != (self.n_panels,) or not np.all(np.isfinite(alpha)):
+            raise ValueError(f"incidence must be finite with shape ({self.n_panels},)")
+        n = self.n_panels
+        if self.supersonic:
+            a = self._local.copy()
+        else:
+            # bound kernel at infinite age; the trailing-edge node is shed (no column term)
+            g, c = layer_influence(self.lattice, self.mach, np.array([1e12]), np.array([1e15]))
+            a = dense_influence(g, c)[0]
+        mu = np.linalg.solve(a, -alpha)
+        saved_mu, saved_k = self._mu, self._k
+        try:
+            self._mu, self._k = mu, math.inf
+            out = self._loads(np.zeros(n))
+        finally:
+            self._mu, self._k = saved_mu, saved_k
+        return out
+
     def run(self, incidence, *, progress: bool = False) -> SolverResult:
         """Run a whole time history from the undisturbed state.
 
