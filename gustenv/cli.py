@@ -1,4 +1,4 @@
-"""Command-line interface: ``gustenv validate``, ``gustenv indicial``."""
+"""Command-line interface: ``gustenv validate``, ``gustenv indicial``, ``gustenv simulate``."""
 
 from __future__ import annotations
 
@@ -120,7 +120,7 @@ def _cmd_indicial(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``gustenv`` argument parser (sub-commands ``validate``, ``indicial``)."""
+    """The ``gustenv`` argument parser (sub-commands ``validate``, ``indicial``, ``simulate``)."""
     parser = argparse.ArgumentParser(prog="gustenv", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -160,6 +160,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--plot", default=None, help="also write a PNG with the exact reference")
     p.add_argument("--progress", action="store_true", help="show a progress bar")
     p.set_defaults(func=_cmd_indicial)
+
+    from .envs.simulate import add_simulate_parser
+
+    add_simulate_parser(sub)
     return parser
 
 

@@ -21,17 +21,15 @@ The boundary condition of the thin profile (Hernandes & Soviero, paper Eq. 2) ma
 which is the input of :meth:`gustenv.solver.CompressibleUVLM.step`. Incidences add; a gust enters
 as :math:`w_g/U`. The motions:
 
-=========================== ======================================== ===========================
-motion                      camber line :math:`z_a/c`                incidence :math:`\alpha_e`
-=========================== ======================================== ===========================
-pitch :math:`\alpha` about  :math:`-\alpha (x - x_p)`                :math:`\alpha + \alpha'(x - x_p)`
-:math:`x_p` (nose up +)
-plunge :math:`h` (up +)     :math:`h/c`                              :math:`-\dot h/U`
-flap :math:`\delta` hinged  :math:`-\delta (x - x_h)` for            :math:`\delta + \delta'(x - x_h)`,
-at :math:`x_h` (TE down +)  :math:`x > x_h`, 0 ahead (a kink)        :math:`x > x_h`; 0 ahead
-camber mode :math:`\delta`  :math:`-\delta (x - x_h)^2 / (2(1-x_h))` :math:`\delta (x-x_h)/(1-x_h)`
-(TE down +)                 for :math:`x > x_h`, 0 ahead             :math:`+ \delta' (x-x_h)^2/(2(1-x_h))`
-=========================== ======================================== ===========================
+* **pitch** :math:`\alpha` about :math:`x_p` (nose up positive): camber line
+  :math:`z_a = -\alpha (x - x_p)`, incidence :math:`\alpha + \alpha'(x - x_p)`;
+* **plunge** :math:`h` (up positive): :math:`z_a = h/c`, incidence :math:`-\dot h/U`;
+* **flap** :math:`\delta` hinged at :math:`x_h` (trailing edge down positive):
+  :math:`z_a = -\delta (x - x_h)` for :math:`x > x_h`, 0 ahead (a kink at the hinge); incidence
+  :math:`\delta + \delta'(x - x_h)` for :math:`x > x_h`, 0 ahead;
+* **camber mode** :math:`\delta` (trailing edge down positive):
+  :math:`z_a = -\delta (x - x_h)^2 / (2(1 - x_h))` for :math:`x > x_h`, 0 ahead; incidence
+  :math:`\delta (x - x_h)/(1 - x_h) + \delta' (x - x_h)^2 / (2(1 - x_h))` for :math:`x > x_h`.
 
 The **camber mode** is a smooth morphing trailing edge: a parabolic arc that leaves the fixed
 part of the profile at :math:`x_h` tangentially (slope 0, no kink) and whose slope at the trailing

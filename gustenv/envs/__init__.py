@@ -1,0 +1,79 @@
+"""Gymnasium environment for gust load alleviation on a thin airfoil.
+
+* :class:`GustAlleviationEnv` - the env, registered as ``"gustenv/GustAlleviation-v0"`` by
+  :func:`register_envs`;
+* :class:`GustEnvConfig`, :class:`GustDistribution` - its frozen, validated settings;
+* :mod:`~gustenv.envs.scenarios` - random ("train") and fixed ("validation", "test") gusts;
+* :mod:`~gustenv.envs.render` - matplotlib rendering (imported lazily);
+* :mod:`~gustenv.envs.simulate` - open-loop runs to CSV / PNG and the ``gustenv simulate``
+  sub-command.
+
+Example
+-------
+>>> import gymnasium as gym
+>>> from gustenv.envs import register_envs
+>>> register_envs()
+>>> env = gym.make("gustenv/GustAlleviation-v0", actuator="flap")
+>>> obs, info = env.reset(seed=0)
+"""
+
+from gustenv.envs.config import (
+    ACTUATORS,
+    FIDELITIES,
+    GUST_FAMILIES,
+    SCENARIO_SETS,
+    GustDistribution,
+    GustEnvConfig,
+)
+from gustenv.envs.gust_alleviation import (
+    AeroModel,
+    FullAeroModel,
+    GustAlleviationEnv,
+    make_aero_model,
+)
+from gustenv.envs.scenarios import TEST_SCENARIOS, VALIDATION_SCENARIOS, Scenario, scenario_list
+
+__all__ = [
+    "ENV_ID",
+    "register_envs",
+    "GustAlleviationEnv",
+    "GustEnvConfig",
+    "GustDistribution",
+    "Scenario",
+    "VALIDATION_SCENARIOS",
+    "TEST_SCENARIOS",
+    "scenario_list",
+    "AeroModel",
+    "FullAeroModel",
+    "make_aero_model",
+    "ACTUATORS",
+    "FIDELITIES",
+    "GUST_FAMILIES",
+    "SCENARIO_SETS",
+]
+
+#: the Gymnasium id of :class:`GustAlleviationEnv`
+ENV_ID = "gustenv/GustAlleviation-v0"
+
+
+def register_envs() -> None:
+    """Register the gustenv environments with Gymnasium (idempotent).
+
+    After the call ``gymnasium.make("gustenv/GustAlleviation-v0", **kwargs)`` builds a
+    :class:`GustAlleviationEnv`; ``kwargs`` are ``config=GustEnvConfig(...)``, ``render_mode``
+    and single :class:`GustEnvConfig` field overrides. No ``max_episode_steps`` is registered:
+    the env truncates itself at its configured episode length.
+    """
+    from gymnasium.envs.registration import register, registry
+
+    if ENV_ID in registry:
+        return
+    register(
+        id=ENV_ID,
+        entry_point="gustenv.envs.gust_alleviation:GustAlleviationEnv",
+        nondeterministic=False,
+    )
+
+
+# importing the package registers the env, so that gymnasium.make("gustenv.envs:<id>") works
+register_envs()

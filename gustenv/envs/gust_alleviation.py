@@ -1,0 +1,664 @@
+"""The gust-load-alleviation environment: a thin airfoil in a convected gust, controlled by
+a trailing-edge flap, a morphing camber mode and/or pitch.
+
+The physics core (:mod:`gustenv.solver`, :mod:`gustenv.gusts`, :mod:`gustenv.kinematics`) knows
+nothing of reinforcement learning; this module adapts it to Gymnasium. The aerodynamic model is a
+swappable object with ``reset()`` and ``step(incidence) -> StepLoads`` (:class:`AeroModel`), made
+by :func:`make_aero_model` from the config's ``fidelity``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+from dataclasses import replace
+from typing import Any, Protocol
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from gustenv.envs.config import GustEnvConfig
+from gustenv.envs.scenarios import Scenario, draw_scenario, scenario_list
+from gustenv.gusts import GustField
+from gustenv.kinematics import MODES, Actuator
+from gustenv.solver import CompressibleUVLM, StepLoads
+
+__all__ = [
+    "GustAlleviationEnv",
+    "AeroModel",
+    "FullAeroModel",
+    "make_aero_model",
+    "CL_SCALE",
+    "CM_SCALE",
+    "UPWASH_SCALE",
+    "DCP_SCALE",
+    "OBS_BOUND",
+]
+
+#: observation scale of the lift coefficient: observed value c_l / CL_SCALE [-]
+CL_SCALE = 1.0
+#: observation scale of the quarter-chord moment coefficient: c_m / CM_SCALE [-]
+CM_SCALE = 0.25
+#: observation scale of the preview upwash: (w_g / U) / UPWASH_SCALE [-]
+UPWASH_SCALE = 0.1
+#: observation scale of the pressure taps: dcp / DCP_SCALE [-]
+DCP_SCALE = 2.0
+#: bound of the scaled loads, upwash and taps in the observation space [-]
+OBS_BOUND = 10.0
+#: control steps kept for the lift history of the rendering
+_HISTORY = 400
+
+
+# ---------------------------------------------------------------------- aerodynamic models
+class AeroModel(Protocol):
+    """What the env needs of an aerodynamic model (the full UVLM now, a ROM later).
+
+    Attributes
+    ----------
+    control_points : numpy.ndarray
+        ``x/c`` where the incidence is given, shape ``(n,)`` [-].
+    """
+
+    control_points: np.ndarray
+
+    def reset(self) -> None:
+        """Return to the undisturbed state at time 0."""
+
+    def step(self, incidence: np.ndarray) -> StepLoads:
+        """Advance one solver step; ``incidence`` (n,) [rad] at the step midpoint."""
+
+
+class FullAeroModel:
+    """The compressible UVLM (:class:`~gustenv.solver.CompressibleUVLM`) as an env model.
+
+    Parameters
+    ----------
+    mach : float
+        Mach number [-].
+    n_panels : int
+        Chordwise panels [-].
+    dt : float
+        Time step [chords travelled].
+    hinge : float
+        Hinge ``x_h/c`` of the hinge moment [-].
+    """
+
+    def __init__(self, mach: float, n_panels: int, dt: float, hinge: float):
+        self._solver = CompressibleUVLM(mach, n_panels, dt, hinge=hinge)
+        self.control_points = self._solver.control_points
+
+    def reset(self) -> None:
+        """Return to the undisturbed state at time 0."""
+        self._solver.reset()
+
+    def step(self, incidence: np.ndarray) -> StepLoads:
+        """Advance one solver step.
+
+        Parameters
+        ----------
+        incidence : numpy.ndarray
+            Effective incidence at the control points at the step midpoint, ``(n,)`` [rad].
+
+        Returns
+        -------
+        StepLoads
+            Loads at the step midpoint.
+        """
+        return self._solver.step(incidence)
+
+
+def make_aero_model(config: GustEnvConfig) -> AeroModel:
+    """The aerodynamic model selected by ``config.fidelity``.
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        Configuration (fidelity, Mach number, panels, time step, hinge).
+
+    Returns
+    -------
+    AeroModel
+        A fresh model in its undisturbed state.
+    """
+    if config.fidelity == "full":
+        return FullAeroModel(config.mach, config.n_panels, config.dt, config.hinge)
+    raise ValueError(f"fidelity must be one of ('full',), got {config.fidelity!r}")
+
+
+# ---------------------------------------------------------------------- the env
+class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
+    r"""
+    ## Description
+
+    A thin airfoil (chord `c` [m]) flies at Mach `M` and altitude `h` (ISA) through a vertical gust
+    frozen in the air and convected at the airspeed `U`. The unsteady compressible aerodynamics
+    are those of the compressible unsteady vortex-lattice method (Hernandes & Soviero), marched in
+    steps of `dt` chords travelled; the agent commands control surfaces once every
+    `control_period` solver steps to keep the lift and pitching moment at their undisturbed values
+    (0) with little actuator effort. LIDAR-like preview sensors measure the gust at fixed
+    distances upstream of the leading edge.
+
+    The surfaces (`actuator`): a plain trailing-edge flap hinged at `x_h` ("flap"), a smooth
+    morphing trailing edge of the same extent ("camber", a parabolic arc with no kink whose
+    trailing-edge angle is the command), rigid pitch about `x_p` ("pitch"), or flap and pitch
+    ("flap+pitch"). Each is driven through an actuator with a first-order lag, a rate limit and a
+    position limit (exactly integrated, :class:`~gustenv.kinematics.Actuator`).
+
+    ## Action Space
+
+    `Box(-1, 1, (n_act,), float32)`, one entry per surface (flap before pitch): the position
+    command as a fraction of the surface's position limit (`flap_limit_deg`, `pitch_limit_deg`).
+    Out-of-range actions are clipped (counted in `info["clipped_actions"]`); a NaN or infinite
+    action raises `ValueError`.
+
+    | Num | Action                                | Scale (command = action x scale)     |
+    |-----|---------------------------------------|--------------------------------------|
+    | 0   | flap / camber command (pitch command) | `flap_limit_deg` (`pitch_limit_deg`) |
+    | 1   | pitch command (only "flap+pitch")     | `pitch_limit_deg`                    |
+
+    ## Observation Space
+
+    `Box(low, high, (n_obs,), float32)` with finite bounds, every entry scaled to order 1 and
+    clipped to the bounds:
+
+    | Num | Observation                                   | Scaling            | Min | Max |
+    |-----|-----------------------------------------------|--------------------|-----|-----|
+    | 0   | lift coefficient `c_l` [-]                    | `c_l / 1.0`        | -10 | 10  |
+    | 1   | quarter-chord moment `c_m` (nose up) [-]      | `c_m / 0.25`       | -10 | 10  |
+    | 2.. | actuator positions [rad], one per surface     | / position limit   | -1  | 1   |
+    | ..  | actuator rates [rad/s], one per surface       | / rate limit       | -1  | 1   |
+    | ..  | preview upwash `w_g/U` [-], one per distance  | `(w_g/U) / 0.1`    | -10 | 10  |
+    | ..  | `n_taps` pressure taps `dcp(x)` [-]           | `dcp / 2.0`        | -10 | 10  |
+
+    The preview distances are `preview_distances` chords upstream of the leading edge (default
+    0.5, 1 and 2); the taps are equally spaced at `x/c = (i + 1/2) / n_taps` (linear
+    interpolation of the panel values). Loads are at the midpoint of the last solver step of the
+    control step, actuator state and preview samples at its end. Optional Gaussian noise
+    (`observation_noise`, in scaled units) is added before clipping. `env.observation_names`
+    lists the entries.
+
+    ## Rewards
+
+    `r = -(w_cl (c_l/1.0)^2 + w_cm (c_m/0.25)^2 + w_effort sum (p_i/p_max,i)^2
+    + w_rate sum (r_i/r_max,i)^2) - penalty * terminated`, with the weights `reward_cl`,
+    `reward_cm`, `reward_effort`, `reward_rate` and `termination_penalty`. The terms are in
+    `info["reward_terms"]` ("cl", "cm", "effort", "rate", "termination"), and sum to the reward.
+
+    ## Starting State
+
+    Undisturbed flow at rest (no wake), surfaces at 0. The gust of the episode is drawn from
+    `np_random` ("train", see `GustDistribution`) or taken from the fixed "validation" / "test"
+    sets; discrete gusts start `gust_onset_chords` ahead of the furthest preview sensor. A gust
+    can be injected with `reset(options={"gust": gust_field})` (its own timing: t = 0 at reset),
+    a fixed scenario picked with `reset(options={"scenario_index": i})`.
+
+    ## Episode End
+
+    Truncation after `max_episode_steps` control steps (`episode_steps`, or
+    `episode_duration` [s], default 1.5 s). Termination, only if `cl_limit` is set, when
+    `|c_l|` exceeds it during a control step.
+
+    ## Arguments
+
+    ```python
+    import gymnasium as gym
+    from gustenv.envs import GustEnvConfig  # importing gustenv.envs registers the id
+    env = gym.make("gustenv/GustAlleviation-v0", mach=0.6, actuator="flap+pitch")
+    env = gym.make("gustenv/GustAlleviation-v0", config=GustEnvConfig(n_panels=60))
+    ```
+
+    `config` is a `GustEnvConfig`; keyword overrides replace its fields (see `GustEnvConfig` for
+    every field, its unit and range). `render_mode` is None, "rgb_array" or "human".
+
+    `info` holds the loads (`cl`, `cm`, `ch`; `lift_per_span` [N/m], `moment_per_span` and
+    `hinge_moment_per_span` [N m/m] through `q = rho U^2 / 2`), `gust_le_mps` (upwash at the
+    leading edge [m/s]), `time_s` [s] and `chords_traveled` of the loads, the actuator state
+    (`actuator_position` [rad], `actuator_rate` [rad/s], `actuator_command` [rad]), the counters
+    `clipped_actions`, `position_limit_hits` and `rate_limit_hits` (solver steps with a limit
+    active, per surface summed), `scenario` and, with `report_uncontrolled`, `cl_uncontrolled`
+    and `cm_uncontrolled`.
+
+    ## Version History
+
+    * v0: Initial version (full-order compressible UVLM; flap, camber, pitch actuators).
+    """
+
+    metadata = {"render_modes": ["human", "rgb_array"], "render_fps": 30}
+
+    def __init__(
+        self,
+        config: GustEnvConfig | None = None,
+        render_mode: str | None = None,
+        **overrides: Any,
+    ):
+        if config is None:
+            config = GustEnvConfig()
+        elif not isinstance(config, GustEnvConfig):
+            raise TypeError(f"config must be a GustEnvConfig or None, got {type(config).__name__}")
+        if overrides:
+            unknown = sorted(set(overrides) - set(GustEnvConfig.field_names()))
+            if unknown:
+                raise TypeError(
+                    f"unknown GustEnvConfig field(s) {unknown}; valid fields are "
+                    f"{list(GustEnvConfig.field_names())}"
+                )
+            config = replace(config, **overrides)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(
+                f"render_mode must be None or one of {self.metadata['render_modes']}, "
+                f"got {render_mode!r}"
+            )
+        self.config = config
+        self.render_mode = render_mode
+        self.flight = config.flight
+
+        # aerodynamics and geometry
+        self._aero = make_aero_model(config)
+        self._aero_uncontrolled = make_aero_model(config) if config.report_uncontrolled else None
+        x = np.asarray(self._aero.control_points, dtype=np.float64)
+        self._x = x
+        self._x_m = x * config.chord  # control points from the leading edge [m]
+        self._dt_s = config.solver_dt_seconds
+        self._spc = self.flight.seconds_per_chord
+        self._airspeed = self.flight.airspeed
+        self._q = self.flight.dynamic_pressure
+
+        # surfaces: mode shapes f (per rad) and g (per rad/chord), actuators
+        self.surfaces = config.surfaces
+        modes, actuators, limits = [], [], []
+        for name in self.surfaces:
+            if name == "pitch":
+                mode = MODES["pitch"](config.pitch_pivot)
+                act = Actuator(
+                    math.radians(config.pitch_limit_deg),
+                    math.radians(config.pitch_rate_limit_deg),
+                    config.pitch_time_constant,
+                )
+            else:
+                mode = MODES[name](config.hinge)
+                act = Actuator(
+                    math.radians(config.flap_limit_deg),
+                    math.radians(config.flap_rate_limit_deg),
+                    config.flap_time_constant,
+                )
+            modes.append(mode)
+            actuators.append(act)
+            limits.append(act.position_limit)
+        self._modes = tuple(modes)
+        self._actuators = tuple(actuators)
+        self._position_shapes = np.stack([m.position_shape(x) for m in modes])  # (n_act, n)
+        self._rate_shapes = np.stack([m.rate_shape(x) for m in modes])  # per rad/chord
+        self._limits = np.asarray(limits)
+        self._rate_limits = np.asarray([a.rate_limit for a in actuators])
+        n_act = len(self.surfaces)
+
+        # sensors
+        self._preview_m = -np.asarray(config.preview_distances, dtype=np.float64) * config.chord
+        self._taps = (np.arange(config.n_taps) + 0.5) / config.n_taps if config.n_taps else None
+        self._max_steps = config.max_episode_steps
+
+        # spaces
+        n_obs = 2 + 2 * n_act + len(config.preview_distances) + config.n_taps
+        high = np.full(n_obs, OBS_BOUND, dtype=np.float32)
+        high[2 : 2 + 2 * n_act] = 1.0
+        self.observation_space = spaces.Box(-high, high, dtype=np.float32)
+        self.action_space = spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
+        self._obs_high = high.astype(np.float64)
+        self.observation_names = (
+            ["cl", "cm"]
+            + [f"{s}_position" for s in self.surfaces]
+            + [f"{s}_rate" for s in self.surfaces]
+            + [f"preview_{d:g}c" for d in config.preview_distances]
+            + [f"tap_{t:.3f}" for t in (self._taps if self._taps is not None else [])]
+        )
+
+        self._renderer = None
+        self._cursor = 0
+        self._init_episode_state(gust=None, scenario_name="")
+
+    # ------------------------------------------------------------------ state
+    def _init_episode_state(self, gust: GustField | None, scenario_name: str) -> None:
+        n_act = len(self.surfaces)
+        self._gust = gust
+        self._scenario_name = scenario_name
+        self._k = 0  # solver steps
+        self._steps = 0  # control steps
+        self._positions = np.zeros(n_act)
+        self._rates = np.zeros(n_act)
+        self._commands = np.zeros(n_act)
+        self._cl = self._cm = self._ch = 0.0
+        self._dcp = np.zeros(self._x.size)
+        self._load_time = 0.0
+        self._gust_le = 0.0
+        self._cl_u = self._cm_u = 0.0
+        self._clipped = 0
+        self._position_hits = 0
+        self._rate_hits = 0
+        self._history_t: deque[float] = deque(maxlen=_HISTORY)
+        self._history_cl: deque[float] = deque(maxlen=_HISTORY)
+        self._history_cl_u: deque[float] = deque(maxlen=_HISTORY)
+        self._last_frame_time = -math.inf
+
+    def _upwash(self, x_m: np.ndarray, t: np.ndarray) -> np.ndarray:
+        """Gust w_g/U [rad] at positions x [m] and times t [s] (broadcast)."""
+        if self._gust is None:
+            return np.zeros(np.broadcast_shapes(x_m.shape, t.shape))
+        return np.asarray(self._gust.upwash(x_m, t, self._airspeed)) / self._airspeed
+
+    # ------------------------------------------------------------------ gym API
+    def reset(
+        self, *, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Start an episode in undisturbed flow with a new gust.
+
+        Parameters
+        ----------
+        seed : int or None, optional
+            Seed of ``np_random`` (gust draws, noise); a seed also restarts the cycle through a
+            fixed scenario set.
+        options : dict or None, optional
+            ``{"gust": GustField}`` to fly through a given gust (time 0 at the reset), or
+            ``{"scenario_index": i}`` to pick scenario ``i`` of the "validation" / "test" set.
+
+        Returns
+        -------
+        observation : numpy.ndarray
+            Initial observation, float32.
+        info : dict
+            As for :meth:`step`, at time 0 (plus ``"scenario"``).
+        """
+        super().reset(seed=seed)
+        if seed is not None:
+            self._cursor = 0
+        options = {} if options is None else dict(options)
+        unknown = sorted(set(options) - {"gust", "scenario_index"})
+        if unknown:
+            raise ValueError(
+                f"unknown reset option(s) {unknown}; allowed are 'gust' and 'scenario_index'"
+            )
+        if "gust" in options and "scenario_index" in options:
+            raise ValueError("give at most one of the reset options 'gust' and 'scenario_index'")
+        cfg = self.config
+        if "gust" in options:
+            gust = options["gust"]
+            if not isinstance(gust, GustField):
+                raise ValueError(
+                    f"options['gust'] must be a gustenv.gusts.GustField, got {type(gust).__name__}"
+                )
+            name = f"custom {type(gust).__name__}"
+        else:
+            if cfg.scenario_set == "train":
+                if "scenario_index" in options:
+                    raise ValueError(
+                        "options['scenario_index'] needs scenario_set 'validation' or 'test'; "
+                        "the 'train' set draws its gusts at random"
+                    )
+                scenario = draw_scenario(cfg, self.np_random)
+            else:
+                scenario = self._fixed_scenario(options.get("scenario_index"))
+            gust = scenario.build(cfg)
+            name = scenario.name
+        self._init_episode_state(gust, name)
+        self._aero.reset()
+        if self._aero_uncontrolled is not None:
+            self._aero_uncontrolled.reset()
+        self._gust_le = float(self._upwash(np.zeros(1), np.zeros(1))[0]) * self._airspeed
+        observation = self._observation()
+        info = self._info({"cl": 0.0, "cm": 0.0, "effort": 0.0, "rate": 0.0, "termination": 0.0})
+        if self.render_mode == "human":
+            self.render()
+        return observation, info
+
+    def _fixed_scenario(self, index: Any) -> Scenario:
+        scenarios = scenario_list(self.config.scenario_set)
+        if index is None:
+            index = self._cursor
+        elif (
+            isinstance(index, bool)
+            or not isinstance(index, (int, np.integer))
+            or not (0 <= index < len(scenarios))
+        ):
+            raise ValueError(
+                f"options['scenario_index'] must be an integer in [0, {len(scenarios) - 1}] for "
+                f"the {self.config.scenario_set!r} set, got {index!r}"
+            )
+        index = int(index)
+        self._cursor = (index + 1) % len(scenarios)
+        return scenarios[index]
+
+    def step(self, action: np.ndarray) -> tuple[np.ndarray, float, bool, bool, dict[str, Any]]:
+        """Hold the actuator commands for one control step (``control_period`` solver steps).
+
+        Parameters
+        ----------
+        action : array_like
+            Commands in [-1, 1] as fractions of the position limits, shape ``(n_act,)``; clipped
+            if outside.
+
+        Returns
+        -------
+        observation : numpy.ndarray
+            Scaled observation, float32.
+        reward : float
+            Negative weighted squared loads and effort (see the class docstring).
+        terminated : bool
+            ``|c_l| > cl_limit`` (if set) during this step.
+        truncated : bool
+            The episode reached ``max_episode_steps``.
+        info : dict
+            Physical loads, gust, time, actuator state, counters, ``reward_terms``.
+
+        Raises
+        ------
+        ValueError
+            If ``action`` has the wrong size or holds NaN or infinite values.
+        """
+        if self._gust is None:
+            raise RuntimeError("call reset() before step()")
+        n_act = len(self.surfaces)
+        a = np.asarray(action, dtype=np.float64).reshape(-1)
+        if a.size != n_act:
+            raise ValueError(
+                f"action must have shape ({n_act},) for actuator {self.config.actuator!r}, "
+                f"got {np.shape(action)}"
+            )
+        if not np.all(np.isfinite(a)):
+            raise ValueError(f"action must be finite (in [-1, 1]), got {a.tolist()}")
+        clipped = np.clip(a, -1.0, 1.0)
+        if np.any(clipped != a):
+            self._clipped += 1
+        self._commands = clipped * self._limits
+
+        cfg = self.config
+        period = cfg.control_period
+        dt_s = self._dt_s
+        t_mid = (self._k + np.arange(period) + 0.5) * dt_s
+        points = np.concatenate([self._x_m, [0.0]])
+        gust = self._upwash(points, t_mid[:, None])  # (period, n + 1)
+        max_abs_cl = 0.0
+        loads = None
+        for j in range(period):
+            incidence = gust[j, :-1].copy()
+            for i, act in enumerate(self._actuators):
+                out = act.step(self._positions[i], self._commands[i], dt_s)
+                self._positions[i] = out.position
+                self._rates[i] = out.rate
+                self._position_hits += out.position_limited
+                self._rate_hits += out.rate_limited
+                incidence += out.mean_position * self._position_shapes[i]
+                incidence += (out.rate * self._spc) * self._rate_shapes[i]
+            loads = self._aero.step(incidence)
+            max_abs_cl = max(max_abs_cl, abs(loads.cl))
+            if self._aero_uncontrolled is not None:
+                loads_u = self._aero_uncontrolled.step(gust[j, :-1])
+                self._cl_u, self._cm_u = loads_u.cl, loads_u.cm_c4
+            self._k += 1
+        self._steps += 1
+        self._cl, self._cm, self._ch = loads.cl, loads.cm_c4, loads.ch
+        self._dcp = loads.dcp
+        self._load_time = float(t_mid[-1])
+        self._gust_le = float(gust[-1, -1]) * self._airspeed
+        if not (math.isfinite(self._cl) and math.isfinite(self._cm)):
+            raise RuntimeError(
+                f"the aerodynamic model diverged (c_l = {self._cl}) at t = {self._load_time} s"
+            )
+
+        terminated = cfg.cl_limit is not None and max_abs_cl > cfg.cl_limit
+        truncated = (not terminated) and self._steps >= self._max_steps
+        terms = self._reward_terms(terminated)
+        reward = float(sum(terms.values()))
+        self._history_t.append(self._load_time)
+        self._history_cl.append(self._cl)
+        self._history_cl_u.append(self._cl_u)
+        observation = self._observation()
+        info = self._info(terms)
+        if self.render_mode == "human":
+            self.render()
+        return observation, reward, bool(terminated), bool(truncated), info
+
+    # ------------------------------------------------------------------ pieces
+    def _reward_terms(self, terminated: bool) -> dict[str, float]:
+        cfg = self.config
+        p = self._positions / self._limits
+        r = self._rates / self._rate_limits
+        return {
+            "cl": -cfg.reward_cl * (self._cl / CL_SCALE) ** 2,
+            "cm": -cfg.reward_cm * (self._cm / CM_SCALE) ** 2,
+            "effort": -cfg.reward_effort * float(p @ p),
+            "rate": -cfg.reward_rate * float(r @ r),
+            "termination": -cfg.termination_penalty if terminated else 0.0,
+        }
+
+    def _observation(self) -> np.ndarray:
+        t_now = self._k * self._dt_s
+        preview = self._upwash(self._preview_m, np.full(self._preview_m.shape, t_now))
+        parts = [
+            [self._cl / CL_SCALE, self._cm / CM_SCALE],
+            self._positions / self._limits,
+            self._rates / self._rate_limits,
+            np.asarray(preview).reshape(-1) / UPWASH_SCALE,
+        ]
+        if self._taps is not None:
+            parts.append(np.interp(self._taps, self._x, self._dcp) / DCP_SCALE)
+        obs = np.concatenate([np.asarray(p, dtype=np.float64).reshape(-1) for p in parts])
+        if self.config.observation_noise > 0.0:
+            obs = obs + self.config.observation_noise * self.np_random.standard_normal(obs.size)
+        return np.clip(obs, -self._obs_high, self._obs_high).astype(np.float32)
+
+    def _info(self, terms: dict[str, float]) -> dict[str, Any]:
+        c = self.config.chord
+        info: dict[str, Any] = {
+            "time_s": self._load_time,
+            "chords_traveled": self._load_time / self._spc,
+            "cl": float(self._cl),
+            "cm": float(self._cm),
+            "ch": float(self._ch),
+            "lift_per_span": self._q * c * float(self._cl),
+            "moment_per_span": self._q * c * c * float(self._cm),
+            "hinge_moment_per_span": self._q * c * c * float(self._ch),
+            "gust_le_mps": self._gust_le,
+            "actuator_position": self._positions.copy(),
+            "actuator_rate": self._rates.copy(),
+            "actuator_command": self._commands.copy(),
+            "reward_terms": dict(terms),
+            "clipped_actions": self._clipped,
+            "position_limit_hits": int(self._position_hits),
+            "rate_limit_hits": int(self._rate_hits),
+            "scenario": self._scenario_name,
+        }
+        if self._aero_uncontrolled is not None:
+            info["cl_uncontrolled"] = float(self._cl_u)
+            info["cm_uncontrolled"] = float(self._cm_u)
+        return info
+
+    @property
+    def gust(self) -> GustField | None:
+        """The gust of the current episode (None before the first reset)."""
+        return self._gust
+
+    @property
+    def max_episode_steps(self) -> int:
+        """Episode length [control steps]."""
+        return self._max_steps
+
+    # ------------------------------------------------------------------ rendering
+    def _frame(self):
+        from gustenv.envs.render import RenderFrame
+
+        cfg = self.config
+        x_line = np.linspace(0.0, 1.0, 101)
+        z_line = np.zeros_like(x_line)
+        for mode, position in zip(self._modes, self._positions, strict=True):
+            z_line = z_line + mode.camber_line(x_line, float(position))
+        furthest = max(cfg.preview_distances, default=0.0)
+        x_gust = np.linspace(-(furthest + 1.0), 1.0, 241)
+        t_now = self._k * self._dt_s
+        w_gust = self._upwash(x_gust * cfg.chord, np.full(x_gust.shape, t_now))
+        x_prev = self._preview_m / cfg.chord
+        w_prev = self._upwash(self._preview_m, np.full(self._preview_m.shape, t_now))
+        degrees = ", ".join(
+            f"{s} {math.degrees(p):+.1f}°"
+            for s, p in zip(self.surfaces, self._positions, strict=True)
+        )
+        return RenderFrame(
+            time=self._load_time,
+            x=self._x.copy(),
+            dcp=np.asarray(self._dcp, dtype=np.float64).copy(),
+            x_line=x_line,
+            z_line=z_line,
+            hinge=cfg.hinge if any(s != "pitch" for s in self.surfaces) else None,
+            x_gust=x_gust,
+            w_gust=np.asarray(w_gust).reshape(-1),
+            x_preview=x_prev,
+            w_preview=np.asarray(w_prev).reshape(-1),
+            t_history=np.asarray(self._history_t),
+            cl_history=np.asarray(self._history_cl),
+            cl_uncontrolled=(
+                np.asarray(self._history_cl_u) if self._aero_uncontrolled is not None else None
+            ),
+            title=f"{self._scenario_name}   t = {self._load_time:.3f} s   {degrees}",
+        )
+
+    def render(self) -> np.ndarray | None:
+        """Render the current state.
+
+        Returns
+        -------
+        numpy.ndarray or None
+            ``(H, W, 3)`` uint8 image for ``render_mode="rgb_array"``; None for "human" (drawn in
+            a window, or off-screen on a headless machine) and for ``render_mode=None``.
+        """
+        if self.render_mode is None:
+            gym.logger.warn(
+                "render() called with render_mode=None; pass render_mode='rgb_array' or 'human' "
+                "to gymnasium.make"
+            )
+            return None
+        if self.render_mode == "human":
+            # draw at most render_fps frames per simulated second
+            if self._load_time - self._last_frame_time < 1.0 / self.metadata["render_fps"] and (
+                self._steps > 0
+            ):
+                return None
+            self._last_frame_time = self._load_time
+        if self._renderer is None:
+            from gustenv.envs.render import EnvRenderer
+
+            self._renderer = EnvRenderer(self.render_mode)
+        return self._renderer.draw(self._frame())
+
+    def close(self) -> None:
+        """Release the rendering resources (safe to call more than once)."""
+        if self._renderer is not None:
+            self._renderer.close()
+            self._renderer = None
+
+    # ------------------------------------------------------------------ pickling
+    def __getstate__(self) -> dict[str, Any]:
+        state = self.__dict__.copy()
+        state["_renderer"] = None  # figures do not pickle; a copy opens its own
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        self.__dict__.update(state)

@@ -1,0 +1,190 @@
+r"""Control-surface actuator: first-order lag with position and rate limits, integrated exactly.
+
+The actuator follows a position command :math:`u` [rad]:
+
+.. math:: \dot p = \operatorname{sat}_{r}\!\Big(\frac{\bar u - p}{\tau}\Big),\qquad
+          \bar u = \operatorname{sat}_{p_{max}}(u),
+
+with time constant :math:`\tau` [s], rate limit :math:`r` [rad/s] and position limit
+:math:`p_{max}` [rad]; :math:`\operatorname{sat}_a(v) = \max(-a, \min(a, v))`. Because the
+command is clipped first and the motion is monotonic towards it, the position never leaves
+:math:`[-p_{max}, p_{max}]` (when it starts inside). For a command held over a step the solution
+is exact and piecewise: while the error :math:`|\bar u - p|` exceeds :math:`r\tau` the rate is
+saturated and the error falls linearly at :math:`r`; below it the error decays as
+:math:`e^{-t/\tau}`. :math:`\tau = 0` is a pure rate limiter, :math:`r = \infty` a pure lag. The
+scheme is exact, hence unconditionally stable for any step.
+
+For the solver, whose boundary condition is enforced at the step midpoint, :meth:`Actuator.step`
+also returns the step averages ``mean_position = (p_0 + p_1)/2`` and ``rate = (p_1 - p_0)/dt``:
+second-order accurate for smooth motion, and the rate integrates to the displacement exactly even
+for an impulsive (``tau = 0``, very fast) step.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from gustenv.kinematics._checks import nonnegative, positive, real
+
+__all__ = ["Actuator", "ActuatorStep"]
+
+
+@dataclass(frozen=True)
+class ActuatorStep:
+    """Result of one actuator step.
+
+    Attributes
+    ----------
+    position : float
+        Position at the end of the step [rad].
+    rate : float
+        Mean rate over the step, ``(p_1 - p_0) / dt`` [rad/s].
+    mean_position : float
+        Mean position over the step, ``(p_0 + p_1) / 2`` (used at the step midpoint) [rad].
+    command : float
+        Command after clipping to the position limit [rad].
+    position_limited : bool
+        The command exceeded the position limit and was clipped.
+    rate_limited : bool
+        The rate limit was active during (part of) the step.
+    """
+
+    position: float
+    rate: float
+    mean_position: float
+    command: float
+    position_limited: bool
+    rate_limited: bool
+
+
+@dataclass(frozen=True)
+class Actuator:
+    r"""First-order lag actuator with position and rate limits (parameters only, no state).
+
+    Parameters
+    ----------
+    position_limit : float
+        Largest deflection magnitude p_max, > 0 [rad].
+    rate_limit : float
+        Largest rate magnitude r, > 0, ``inf`` for none [rad/s].
+    time_constant : float, optional
+        Lag time constant tau, >= 0; 0 means no lag (a pure rate limiter) [s].
+
+    Raises
+    ------
+    ValueError
+        If a parameter is outside its range.
+
+    Examples
+    --------
+    >>> act = Actuator(position_limit=0.26, rate_limit=10.0, time_constant=0.05)
+    >>> out = act.step(position=0.0, command=0.1, dt=0.05)   # one time constant, no saturation
+    >>> round(out.position / 0.1, 4)
+    0.6321
+    """
+
+    position_limit: float
+    rate_limit: float
+    time_constant: float = 0.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(
+            self, "position_limit", positive("position_limit", self.position_limit, "rad")
+        )
+        object.__setattr__(
+            self, "rate_limit", positive("rate_limit", self.rate_limit, "rad/s", allow_inf=True)
+        )
+        object.__setattr__(
+            self, "time_constant", nonnegative("time_constant", self.time_constant, "s")
+        )
+
+    def step(self, position: float, command: float, dt: float) -> ActuatorStep:
+        """Advance the actuator by ``dt`` with the command held constant (exact solution).
+
+        Parameters
+        ----------
+        position : float
+            Position at the start of the step [rad].
+        command : float
+            Position command, finite; clipped to ``±position_limit`` [rad].
+        dt : float
+            Step length, > 0 [s].
+
+        Returns
+        -------
+        ActuatorStep
+            End position, mean rate and position over the step, and which limits were active.
+
+        Raises
+        ------
+        ValueError
+            If ``position`` or ``command`` is not finite, or ``dt`` is not finite and > 0.
+        """
+        p0 = real("position", position, "rad")
+        u = real("command", command, "rad")
+        h = positive("dt", dt, "s")
+        limit = self.position_limit
+        target = min(limit, max(-limit, u))
+        position_limited = target != u
+        error = target - p0
+        distance = abs(error)
+        sign = 1.0 if error >= 0.0 else -1.0
+        tau, r = self.time_constant, self.rate_limit
+        if tau == 0.0:
+            travel = min(distance, r * h)
+            rate_limited = distance > 0.0 and math.isfinite(r)
+            remaining = distance - travel
+        else:
+            linear = r * tau  # error above which the lag would demand more than the rate limit
+            if distance > linear:
+                rate_limited = True
+                saturated_time = (distance - linear) / r
+                if saturated_time >= h:
+                    remaining = distance - r * h
+                else:
+                    remaining = linear * math.exp(-(h - saturated_time) / tau)
+            else:
+                rate_limited = False
+                remaining = distance * math.exp(-h / tau)
+        p1 = target - sign * remaining
+        return ActuatorStep(
+            position=p1,
+            rate=(p1 - p0) / h,
+            mean_position=0.5 * (p0 + p1),
+            command=target,
+            position_limited=position_limited,
+            rate_limited=rate_limited,
+        )
+
+    def response(
+        self, commands: ArrayLike, dt: float, position: float = 0.0
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Positions and mean rates over a sequence of held commands.
+
+        Parameters
+        ----------
+        commands : array_like
+            Command of each step, shape ``(K,)`` [rad].
+        dt : float
+            Step length, > 0 [s].
+        position : float, optional
+            Initial position [rad].
+
+        Returns
+        -------
+        positions, rates : numpy.ndarray
+            End-of-step positions [rad] and mean rates [rad/s], each shape ``(K,)``.
+        """
+        cmd = np.asarray(commands, dtype=np.float64).ravel()
+        positions = np.empty(cmd.shape)
+        rates = np.empty(cmd.shape)
+        p = position
+        for k, u in enumerate(cmd):
+            out = self.step(p, float(u), dt)
+            p = out.position
+            positions[k], rates[k] = out.position, out.rate
+        return positions, rates

@@ -1,0 +1,125 @@
+"""GustEnvConfig and GustDistribution: defaults, derived properties, validation messages."""
+
+import math
+
+import pytest
+
+from gustenv.envs import GustDistribution, GustEnvConfig
+from gustenv.kinematics import FlightCondition
+
+
+def test_defaults_and_derived():
+    cfg = GustEnvConfig()
+    assert (cfg.mach, cfg.chord, cfg.altitude, cfg.n_panels, cfg.dt, cfg.control_period) == (
+        0.5,
+        2.0,
+        5000.0,
+        40,
+        0.025,
+        4,
+    )
+    assert cfg.dt * cfg.n_panels == pytest.approx(1.0)  # U dt / h = 1
+    assert cfg.preview_distances == (0.5, 1.0, 2.0)
+    assert cfg.fidelity == "full" and cfg.actuator == "flap" and cfg.hinge == 0.75
+    assert cfg.flight == FlightCondition(0.5, 2.0, altitude=5000.0)
+    assert cfg.control_dt == pytest.approx(4 * 0.025 * cfg.flight.seconds_per_chord)
+    assert cfg.max_episode_steps == math.ceil(1.5 / cfg.control_dt - 1e-9)
+    assert cfg.gust_onset == pytest.approx((2.0 + 0.5) * 2.0)
+    assert cfg.surfaces == ("flap",)
+    assert GustEnvConfig(actuator="flap+pitch").surfaces == ("flap", "pitch")
+    assert GustEnvConfig(episode_steps=7).max_episode_steps == 7
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "match"),
+    [
+        ("mach", 1.0, "transonic"),
+        ("mach", -0.2, "mach"),
+        ("mach", 0.0, "airspeed must be given"),
+        ("chord", 0.0, "chord"),
+        ("altitude", -1.0, r"altitude must be in \[0, 20000\]"),
+        ("altitude", 19000.0, "CS-25"),
+        ("speed_of_sound", 0.0, "speed_of_sound"),
+        ("fidelity", "rom", r"fidelity must be one of \('full',\)"),
+        ("n_panels", 1, r"n_panels must be an integer in \[2, 400\]"),
+        ("n_panels", 10.0, "n_panels"),
+        ("dt", 0.0, r"dt must be in \(0, 1\]"),
+        ("control_period", 0, "control_period"),
+        ("episode_duration", -1.0, "episode_duration"),
+        ("episode_steps", 0, "episode_steps"),
+        ("actuator", "aileron", "actuator must be one of"),
+        ("hinge", 1.0, r"hinge must be in \(0, 1\)"),
+        ("pitch_pivot", 1.5, "pitch_pivot"),
+        ("flap_limit_deg", 0.0, r"flap_limit_deg must be in \(0, 45\]"),
+        ("flap_limit_deg", 60.0, "flap_limit_deg"),
+        ("pitch_limit_deg", 30.0, "pitch_limit_deg"),
+        ("flap_rate_limit_deg", math.inf, "flap_rate_limit_deg"),
+        ("pitch_rate_limit_deg", -5.0, "pitch_rate_limit_deg"),
+        ("flap_time_constant", -0.1, "flap_time_constant"),
+        ("pitch_time_constant", math.nan, "pitch_time_constant"),
+        ("scenario_set", "holdout", "scenario_set must be one of"),
+        ("gusts", {"families": ("sharp",)}, "GustDistribution"),
+        ("gust_onset_chords", -1.0, "gust_onset_chords"),
+        ("preview_distances", (0.5, -1.0), "preview_distances"),
+        ("preview_distances", tuple(range(17)), "at most 16"),
+        ("preview_distances", "1.0", "preview_distances"),
+        ("n_taps", 65, r"n_taps must be an integer in \[0, 64\]"),
+        ("observation_noise", -0.1, "observation_noise"),
+        ("reward_cl", -1.0, "reward_cl"),
+        ("reward_cm", math.inf, "reward_cm"),
+        ("reward_effort", "x", "reward_effort"),
+        ("reward_rate", -1e-3, "reward_rate"),
+        ("cl_limit", 0.0, "cl_limit"),
+        ("termination_penalty", -1.0, "termination_penalty"),
+        ("report_uncontrolled", 1, "report_uncontrolled"),
+    ],
+)
+def test_every_field_validated_with_its_name_and_range(field, value, match):
+    with pytest.raises(ValueError, match=match):
+        GustEnvConfig(**{field: value})
+
+
+def test_episode_length_alternatives():
+    with pytest.raises(ValueError, match="at most one"):
+        GustEnvConfig(episode_duration=1.0, episode_steps=10)
+
+
+def test_incompressible_config():
+    cfg = GustEnvConfig(mach=0.0, airspeed=40.0)
+    assert cfg.flight.airspeed == 40.0
+    with pytest.raises(ValueError, match="inconsistent"):
+        GustEnvConfig(mach=0.5, airspeed=40.0)
+
+
+@pytest.mark.parametrize(
+    ("field", "value", "match"),
+    [
+        ("families", (), "non-empty"),
+        ("families", "sharp", "non-empty"),
+        ("families", ("sharp", "gale"), "families entry must be one of"),
+        ("families", ("sharp", "sharp"), "repetitions"),
+        ("weights", (1.0,), "one per family"),
+        ("weights", (0.0,) * 5, "not all 0"),
+        ("weights", (1.0, -1.0, 1.0, 1.0, 1.0), "weights entry"),
+        ("random_sign", "yes", "random_sign"),
+        ("sharp_amplitude", (5.0, 1.0), "low <= high"),
+        ("sharp_amplitude", (-1.0, 1.0), "sharp_amplitude"),
+        ("gradient", (5.0, 50.0), r"gradient must be a pair .* \[9, 107\]"),
+        ("cs25_fraction", (0.5,), "cs25_fraction"),
+        ("flight_profile_alleviation", 0.0, "flight_profile_alleviation"),
+        ("sine_reduced_frequency", (0.0, 0.2), "sine_reduced_frequency"),
+        ("turbulence_fraction", (0.1, math.nan), "turbulence_fraction"),
+        ("turbulence_seed", -3, "turbulence_seed"),
+        ("vortex_peak_upwash", (1.0, math.inf), "vortex_peak_upwash"),
+        ("vortex_miss_distance", (0.0, 1.0), "vortex_miss_distance"),
+        ("vortex_core_radius", -0.1, "vortex_core_radius"),
+    ],
+)
+def test_gust_distribution_validated(field, value, match):
+    with pytest.raises(ValueError, match=match):
+        GustDistribution(**{field: value})
+
+
+def test_gust_distribution_probabilities():
+    dist = GustDistribution(families=("sharp", "vortex"), weights=(3.0, 1.0))
+    assert dist.probabilities.tolist() == [0.75, 0.25]
