@@ -44,7 +44,7 @@ ACTUATORS = {
     "flap+pitch": ("flap", "pitch"),
 }
 #: aerodynamic models; a later issue adds "rom"
-FIDELITIES = ("full",)
+FIDELITIES = ("rom", "full")
 #: gust families that :class:`GustDistribution` can draw ("calm" is no gust at all)
 GUST_FAMILIES = ("sharp", "1cos", "sine", "vonkarman", "dryden", "vortex", "calm")
 #: named scenario sets: "train" draws from the distribution, the others are fixed lists
@@ -291,8 +291,10 @@ class GustEnvConfig:
         Speed of sound overriding the ISA value, > 0 [m/s].
     airspeed : float or None, optional
         True airspeed, only for ``mach = 0`` (required there), > 0 [m/s].
-    fidelity : {"full"}, optional
-        Aerodynamic model: "full" is the compressible UVLM (a later issue adds "rom").
+    fidelity : {"rom", "full"}, optional
+        Aerodynamic model: "rom" (default) is the reduced-order model identified from the UVLM
+        (:mod:`gustenv.rom`, cached on disk, one state-space update per control step); "full"
+        is the compressible UVLM itself, stepped ``control_period`` times per control step.
     n_panels : int, optional
         Chordwise panels of the UVLM, in [2, 400] [-].
     dt : float, optional
@@ -359,7 +361,7 @@ class GustEnvConfig:
     speed_of_sound: float | None = None
     airspeed: float | None = None
     # aerodynamic model
-    fidelity: str = "full"
+    fidelity: str = "rom"
     n_panels: int = 40
     dt: float = 0.025
     control_period: int = 4
@@ -406,6 +408,11 @@ class GustEnvConfig:
         # the flight condition validates mach, chord, speed_of_sound and airspeed
         self.flight  # noqa: B018
         s(self, "fidelity", _choice("fidelity", self.fidelity, FIDELITIES))
+        if self.fidelity == "rom" and self.control_period * self.dt < 0.04:
+            raise ValueError(
+                "fidelity 'rom' needs a control period control_period * dt >= 0.04 chords "
+                f"(got {self.control_period} * {self.dt:g}); use fidelity='full' for finer steps"
+            )
         s(self, "n_panels", _integer("n_panels", self.n_panels, 2, 400))
         s(self, "dt", _in_range("dt", self.dt, 0.0, 1.0, "chords travelled", open_low=True))
         s(self, "control_period", _integer("control_period", self.control_period, 1, 1000))

@@ -254,9 +254,24 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         self.flight = config.flight
 
         # aerodynamics and geometry
-        self._aero = make_aero_model(config)
-        self._aero_uncontrolled = make_aero_model(config) if config.report_uncontrolled else None
-        x = np.asarray(self._aero.control_points, dtype=np.float64)
+        self._rom = config.fidelity == "rom"
+        if self._rom:
+            from gustenv.envs.rom_core import RomCore
+            from gustenv.solver.lattice import Lattice
+
+            self._core = RomCore(config, 1)
+            self._core_uncontrolled = (
+                RomCore(config, 1, self._core.model) if config.report_uncontrolled else None
+            )
+            self._aero = self._aero_uncontrolled = None
+            x = Lattice(config.n_panels).control_points
+        else:
+            self._core = self._core_uncontrolled = None
+            self._aero = make_aero_model(config)
+            self._aero_uncontrolled = (
+                make_aero_model(config) if config.report_uncontrolled else None
+            )
+            x = np.asarray(self._aero.control_points, dtype=np.float64)
         self._x = x
         self._x_m = x * config.chord  # control points from the leading edge [m]
         self._dt_s = config.solver_dt_seconds
@@ -400,10 +415,16 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             gust = scenario.build(cfg)
             name = scenario.name
         self._init_episode_state(gust, name)
-        self._aero.reset()
-        if self._aero_uncontrolled is not None:
-            self._aero_uncontrolled.reset()
-        self._gust_le = float(self._upwash(np.zeros(1), np.zeros(1))[0]) * self._airspeed
+        if self._rom:
+            self._core.reset_env(0, gust, name)
+            if self._core_uncontrolled is not None:
+                self._core_uncontrolled.reset_env(0, gust, name)
+            self._sync_from_core()
+        else:
+            self._aero.reset()
+            if self._aero_uncontrolled is not None:
+                self._aero_uncontrolled.reset()
+            self._gust_le = float(self._upwash(np.zeros(1), np.zeros(1))[0]) * self._airspeed
         observation = self._observation()
         info = self._info({"cl": 0.0, "cm": 0.0, "effort": 0.0, "rate": 0.0, "termination": 0.0})
         if self.render_mode == "human":
@@ -465,6 +486,8 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             )
         if not np.all(np.isfinite(a)):
             raise ValueError(f"action must be finite (in [-1, 1]), got {a.tolist()}")
+        if self._rom:
+            return self._step_rom(a)
         clipped = np.clip(a, -1.0, 1.0)
         if np.any(clipped != a):
             self._clipped += 1
@@ -517,6 +540,50 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             self.render()
         return observation, reward, bool(terminated), bool(truncated), info
 
+    # ------------------------------------------------------------------ reduced-order model
+    def _sync_from_core(self) -> None:
+        """Copy airfoil 0 of the batched ROM core into the env's state."""
+        core = self._core
+        self._steps = int(core.steps[0])
+        self._k = self._steps * self.config.control_period
+        self._load_time = float(core.load_time()[0])
+        self._positions = core.positions[0].copy()
+        self._rates = core.rates[0].copy()
+        self._commands = core.commands[0].copy()
+        self._cl, self._cm, self._ch = float(core.y[0, 0]), float(core.y[0, 1]), float(core.y[0, 2])
+        if self._taps is not None:
+            self._dcp = np.interp(self._x, self._taps, core.y[0, 3 : 3 + self._taps.size])
+        self._gust_le = float(core.sensor_values[0, 0]) * self._airspeed
+        self._clipped = int(core.clipped[0])
+        self._position_hits = int(core.position_hits[0])
+        self._rate_hits = int(core.rate_hits[0])
+        if self._core_uncontrolled is not None:
+            self._cl_u = float(self._core_uncontrolled.y[0, 0])
+            self._cm_u = float(self._core_uncontrolled.y[0, 1])
+
+    def _step_rom(self, action: np.ndarray):
+        core = self._core
+        core.step(action[None, :])
+        if self._core_uncontrolled is not None:
+            self._core_uncontrolled.step(np.zeros((1, action.size)))
+        self._sync_from_core()
+        if not (math.isfinite(self._cl) and math.isfinite(self._cm)):
+            raise RuntimeError(f"the reduced-order model diverged (c_l = {self._cl})")
+        terminated, truncated = core.end_flags()
+        terminated, truncated = bool(terminated[0]), bool(truncated[0])
+        terms = {k: float(v[0]) for k, v in core.reward_terms(np.array([terminated])).items()}
+        reward = 0.0
+        for value in terms.values():
+            reward = reward + value
+        self._history_t.append(self._load_time)
+        self._history_cl.append(self._cl)
+        self._history_cl_u.append(self._cl_u)
+        observation = core.observations([self.np_random])[0]
+        info = self._info(terms)
+        if self.render_mode == "human":
+            self.render()
+        return observation, float(reward), terminated, truncated, info
+
     # ------------------------------------------------------------------ pieces
     def _reward_terms(self, terminated: bool) -> dict[str, float]:
         cfg = self.config
@@ -531,6 +598,8 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         }
 
     def _observation(self) -> np.ndarray:
+        if self._rom:
+            return self._core.observations([self.np_random])[0]
         t_now = self._k * self._dt_s
         preview = self._upwash(self._preview_m, np.full(self._preview_m.shape, t_now))
         parts = [
@@ -567,7 +636,7 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             "rate_limit_hits": int(self._rate_hits),
             "scenario": self._scenario_name,
         }
-        if self._aero_uncontrolled is not None:
+        if self.config.report_uncontrolled:
             info["cl_uncontrolled"] = float(self._cl_u)
             info["cm_uncontrolled"] = float(self._cm_u)
         return info
@@ -615,7 +684,7 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             t_history=np.asarray(self._history_t),
             cl_history=np.asarray(self._history_cl),
             cl_uncontrolled=(
-                np.asarray(self._history_cl_u) if self._aero_uncontrolled is not None else None
+                np.asarray(self._history_cl_u) if self.config.report_uncontrolled else None
             ),
             title=f"{self._scenario_name}   t = {self._load_time:.3f} s   {degrees}",
         )

@@ -188,3 +188,61 @@ class Actuator:
             p = out.position
             positions[k], rates[k] = out.position, out.rate
         return positions, rates
+
+
+def actuator_step_batch(
+    position: NDArray[np.float64],
+    command: NDArray[np.float64],
+    dt: float,
+    position_limit: NDArray[np.float64],
+    rate_limit: NDArray[np.float64],
+    time_constant: NDArray[np.float64],
+) -> tuple[NDArray[np.float64], NDArray[np.bool_], NDArray[np.bool_]]:
+    """Vectorised :meth:`Actuator.step`: many actuators over one step with held commands.
+
+    The same exact solution (first-order lag towards the clipped command, with the rate
+    limit active while the lag would demand more than it).
+
+    Parameters
+    ----------
+    position : numpy.ndarray
+        Positions at the start of the step, shape ``(N, a)`` [rad].
+    command : numpy.ndarray
+        Finite position commands, shape ``(N, a)`` [rad]; clipped to the limits.
+    dt : float
+        Step length, > 0 [s].
+    position_limit, rate_limit, time_constant : numpy.ndarray
+        Per actuator, shape ``(a,)`` [rad, rad/s, s]; ``rate_limit`` may be ``inf``.
+
+    Returns
+    -------
+    end_position : numpy.ndarray
+        Positions at the end of the step, ``(N, a)`` [rad].
+    position_limited, rate_limited : numpy.ndarray
+        Whether the command was clipped / the rate limit was active, ``(N, a)`` bool.
+    """
+    target = np.clip(command, -position_limit, position_limit)
+    position_limited = target != command
+    error = target - position
+    distance = np.abs(error)
+    sign = np.where(error >= 0.0, 1.0, -1.0)
+    tau = np.broadcast_to(time_constant, distance.shape)
+    r = np.broadcast_to(rate_limit, distance.shape)
+    lagged = tau > 0.0
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):
+        linear = np.where(lagged, r * tau, 0.0)
+        rate_limited = np.where(lagged, distance > linear, (distance > 0.0) & np.isfinite(r))
+        saturated_time = np.where(rate_limited & np.isfinite(r), (distance - linear) / r, 0.0)
+        safe_tau = np.where(lagged, tau, 1.0)
+        remaining_lag = np.where(
+            rate_limited,
+            np.where(
+                saturated_time >= dt,
+                distance - r * dt,
+                linear * np.exp(-(dt - saturated_time) / safe_tau),
+            ),
+            distance * np.exp(-dt / safe_tau),
+        )
+        remaining_direct = distance - np.minimum(distance, r * dt)
+    remaining = np.where(lagged, remaining_lag, remaining_direct)
+    return target - sign * remaining, position_limited, rate_limited

@@ -51,6 +51,8 @@ INPUTS = (
     "gust",
 )
 _LOADS = ("cl", "cm_c4", "ch")
+#: smallest model sample time [chords travelled]
+MIN_SAMPLE_TIME = 0.04
 
 
 @dataclass(frozen=True)
@@ -73,8 +75,11 @@ class RomSpec:
         Pitch axis ``x_p/c`` [-].
     taps : tuple of float
         Pressure-tap positions ``x/c`` in ``(0, 1)`` [-].
-    n_samples : int
-        Length of the pulse-response record [samples].
+    n_samples : int or None
+        Length of the pulse-response record [samples]; ``None`` gives
+        ``record_chords / sample_time``.
+    record_chords : float
+        Length of the pulse-response record when ``n_samples`` is None [chords].
     error_target : float
         Target of the relative step-response error [-].
     max_order : int
@@ -90,7 +95,8 @@ class RomSpec:
     hinge: float = 0.75
     pivot: float = 0.25
     taps: tuple = ()
-    n_samples: int = 600
+    n_samples: int | None = None
+    record_chords: float = 60.0
     error_target: float = 0.005
     max_order: int = 80
     wake_lag: float = 0.0
@@ -103,6 +109,16 @@ class RomSpec:
             raise ValueError(f"pivot must be in [0, 1] [x/c], got {self.pivot}")
         if any(not 0.0 < t < 1.0 for t in self.taps):
             raise ValueError(f"taps must lie in (0, 1) [x/c], got {self.taps}")
+        if self.sample_time < MIN_SAMPLE_TIME:
+            raise ValueError(
+                f"the ROM sample time steps_per_sample * dt = {self.sample_time:g} chords must be "
+                f">= {MIN_SAMPLE_TIME} chords (ERA must see the slow wake dynamics in a Hankel "
+                "matrix of at most 200 block rows); use a longer control period or the full solver"
+            )
+        if self.n_samples is None:
+            object.__setattr__(
+                self, "n_samples", int(math.ceil(self.record_chords / self.sample_time))
+            )
         if self.n_samples < 50:
             raise ValueError(f"n_samples must be >= 50, got {self.n_samples}")
         if not 0.0 < self.error_target < 1.0:

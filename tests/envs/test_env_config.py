@@ -20,7 +20,7 @@ def test_defaults_and_derived():
     )
     assert cfg.dt * cfg.n_panels == pytest.approx(1.0)  # U dt / h = 1
     assert cfg.preview_distances == (0.5, 1.0, 2.0)
-    assert cfg.fidelity == "full" and cfg.actuator == "flap" and cfg.hinge == 0.75
+    assert cfg.fidelity == "rom" and cfg.actuator == "flap" and cfg.hinge == 0.75
     assert cfg.flight == FlightCondition(0.5, 2.0, altitude=5000.0)
     assert cfg.control_dt == pytest.approx(4 * 0.025 * cfg.flight.seconds_per_chord)
     assert cfg.max_episode_steps == math.ceil(1.5 / cfg.control_dt - 1e-9)
@@ -40,7 +40,7 @@ def test_defaults_and_derived():
         ("altitude", -1.0, r"altitude must be in \[0, 20000\]"),
         ("altitude", 19000.0, "CS-25"),
         ("speed_of_sound", 0.0, "speed_of_sound"),
-        ("fidelity", "rom", r"fidelity must be one of \('full',\)"),
+        ("fidelity", "fast", r"fidelity must be one of \('rom', 'full'\)"),
         ("n_panels", 1, r"n_panels must be an integer in \[2, 400\]"),
         ("n_panels", 10.0, "n_panels"),
         ("dt", 0.0, r"dt must be in \(0, 1\]"),

@@ -8,8 +8,16 @@ from gustenv.gusts import OneMinusCosineGust, SharpEdgedGust
 from gustenv.reference import kussner, wagner
 
 #: incompressible run at 50 m/s on a 2 m chord (M = 0 needs an explicit airspeed)
+# the full UVLM through the env's dimensional interface (the ROM is checked in tests/rom)
 FINE = dict(
-    mach=0.0, airspeed=50.0, chord=2.0, n_panels=100, dt=0.01, control_period=1, episode_steps=500
+    mach=0.0,
+    airspeed=50.0,
+    chord=2.0,
+    n_panels=100,
+    dt=0.01,
+    control_period=1,
+    episode_steps=500,
+    fidelity="full",
 )
 CALM = GustDistribution(families=("calm",))
 

@@ -1,0 +1,276 @@
+"""The batched reduced-order simulation shared by the single env (``fidelity="rom"``) and
+the native vector env: ``N`` airfoils advanced in one numpy operation per control step.
+
+State (``N`` rows): the ROM state ``x`` (``(N, n_x)``), the previous ROM input (the
+model's first-order hold needs it), the actuator positions, the gust of each episode
+tabulated at the control samples, the step counters. The ROM (:mod:`gustenv.rom`) is
+sampled at the control period, so one env step is one state-space update:
+
+``x_{k+1} = A x_k + B u_k``, ``y_{k+1} = C x_{k+1} + D u_{k+1}``,
+
+with ``u`` the actuator positions and rates (rates per chord travelled), the pitch
+angle and rate, and the gust ``w_g/U`` at the leading edge (the model convects it
+over the chord). The gust of each episode is tabulated once, at reset, at the
+penetration distances ``U T k + d`` of the leading edge and the preview sensors.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from gustenv.envs.config import GustEnvConfig
+from gustenv.gusts import GustField
+from gustenv.kinematics.actuator import actuator_step_batch
+
+__all__ = ["RomCore", "rom_spec", "CHANNELS"]
+
+#: ROM input channels of each surface: (position channel, rate channel)
+CHANNELS = {
+    "flap": ("flap", "flap_rate"),
+    "camber": ("camber", "camber_rate"),
+    "pitch": ("alpha", "pitch_rate"),
+}
+
+
+def rom_spec(config: GustEnvConfig):
+    """The :class:`~gustenv.rom.RomSpec` of an env configuration."""
+    from gustenv.rom import RomSpec
+
+    taps = tuple((np.arange(config.n_taps) + 0.5) / config.n_taps) if config.n_taps else ()
+    return RomSpec(
+        mach=config.mach,
+        n_panels=config.n_panels,
+        dt=config.dt,
+        steps_per_sample=config.control_period,
+        hinge=config.hinge,
+        pivot=config.pitch_pivot,
+        taps=taps,
+    )
+
+
+class RomCore:
+    """``N`` gust-load-alleviation episodes on the reduced-order model.
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        The env configuration (shared by all ``N`` airfoils).
+    num_envs : int
+        ``N`` [-].
+    model : gustenv.rom.ReducedOrderModel, optional
+        The model (default: loaded from the cache or identified for ``config``).
+    """
+
+    def __init__(self, config: GustEnvConfig, num_envs: int, model=None):
+        from gustenv.envs.gust_alleviation import CL_SCALE, CM_SCALE, DCP_SCALE, OBS_BOUND
+        from gustenv.envs.gust_alleviation import UPWASH_SCALE
+        from gustenv.rom import INPUTS, load
+
+        if model is None:
+            model = load(rom_spec(config))
+        self.config = config
+        self.model = model
+        self.num_envs = int(num_envs)
+        a, b, c, d = model.matrices
+        self._at = np.ascontiguousarray(a.T)
+        self._bt = np.ascontiguousarray(b.T)
+        self._ct = np.ascontiguousarray(c.T)
+        self._dt = np.ascontiguousarray(d.T)
+        self.surfaces = config.surfaces
+        n_act = len(self.surfaces)
+        self._pos_channel = np.array([INPUTS.index(CHANNELS[s][0]) for s in self.surfaces])
+        self._rate_channel = np.array([INPUTS.index(CHANNELS[s][1]) for s in self.surfaces])
+        self._gust_channel = INPUTS.index("gust")
+        self._n_inputs = len(INPUTS)
+        pitch = [s == "pitch" for s in self.surfaces]
+        deg = math.radians
+        self.position_limits = np.array(
+            [deg(config.pitch_limit_deg if p else config.flap_limit_deg) for p in pitch]
+        )
+        self.rate_limits = np.array(
+            [deg(config.pitch_rate_limit_deg if p else config.flap_rate_limit_deg) for p in pitch]
+        )
+        self.time_constants = np.array(
+            [config.pitch_time_constant if p else config.flap_time_constant for p in pitch]
+        )
+        flight = config.flight
+        self.airspeed = flight.airspeed
+        self.seconds_per_chord = flight.seconds_per_chord
+        self.control_dt = config.control_dt
+        self.dynamic_pressure = flight.dynamic_pressure
+        self.max_steps = config.max_episode_steps
+        # sensor positions as offsets in samples: x = -d c is reached U T k + d c
+        chords_per_sample = self.control_dt / self.seconds_per_chord
+        self._offsets = np.concatenate([[0.0], np.asarray(config.preview_distances, float)])
+        self._offsets = self._offsets / chords_per_sample
+        self._table_len = self.max_steps + int(math.ceil(self._offsets.max())) + 2
+        self._sample_distance = self.airspeed * self.control_dt  # [m] per sample
+        self.scales = (CL_SCALE, CM_SCALE, UPWASH_SCALE, DCP_SCALE)
+        self.n_taps = config.n_taps
+        n_obs = 2 + 2 * n_act + len(config.preview_distances) + config.n_taps
+        high = np.full(n_obs, OBS_BOUND)
+        high[2 : 2 + 2 * n_act] = 1.0
+        self.obs_high = high
+        n, nx = self.num_envs, a.shape[0]
+        self.x = np.zeros((n, nx))
+        self.u_prev = np.zeros((n, self._n_inputs))
+        self.y = np.zeros((n, c.shape[0]))
+        self.positions = np.zeros((n, n_act))
+        self.rates = np.zeros((n, n_act))
+        self.commands = np.zeros((n, n_act))
+        self.steps = np.zeros(n, dtype=np.int64)
+        self.table = np.zeros((n, self._table_len))
+        self.clipped = np.zeros(n, dtype=np.int64)
+        self.position_hits = np.zeros(n, dtype=np.int64)
+        self.rate_hits = np.zeros(n, dtype=np.int64)
+        self.sensor_values = np.zeros((n, self._offsets.size))
+        self.gusts: list[GustField | None] = [None] * n
+        self.scenario_names = [""] * n
+
+    # ------------------------------------------------------------------ episodes
+    def reset_env(self, i: int, gust: GustField, name: str) -> None:
+        """Start episode of airfoil ``i`` in undisturbed flow with the given gust."""
+        distances = self._sample_distance * np.arange(self._table_len)
+        self.table[i] = np.asarray(gust.profile(distances), dtype=float) / self.airspeed
+        self.x[i] = 0.0
+        self.u_prev[i] = 0.0
+        self.u_prev[i, self._gust_channel] = self.table[i, 0]
+        self.y[i] = self.u_prev[i] @ self._dt  # feed-through of the gust already at the LE
+        self.positions[i] = self.rates[i] = self.commands[i] = 0.0
+        self.steps[i] = 0
+        self.clipped[i] = self.position_hits[i] = self.rate_hits[i] = 0
+        self.sensor_values[i] = self._sample_sensors(np.array([i]))[0]
+        self.gusts[i] = gust
+        self.scenario_names[i] = name
+
+    def _sample_sensors(self, rows) -> np.ndarray:
+        """Gust ``w_g/U`` at the leading edge and the preview points, ``(len(rows), 1 + P)``."""
+        pos = self.steps[rows, None] + self._offsets[None, :]
+        i0 = np.floor(pos).astype(np.int64)
+        frac = pos - i0
+        tab = self.table[rows]
+        lo = np.take_along_axis(tab, i0, axis=1)
+        hi = np.take_along_axis(tab, np.minimum(i0 + 1, self._table_len - 1), axis=1)
+        return lo + frac * (hi - lo)
+
+    # ------------------------------------------------------------------ stepping
+    def step(self, actions: np.ndarray) -> None:
+        """Advance all airfoils one control step with held commands.
+
+        Parameters
+        ----------
+        actions : numpy.ndarray
+            Normalised commands in [-1, 1] (clipped), shape ``(N, n_act)``, finite.
+        """
+        clipped = np.clip(actions, -1.0, 1.0)
+        self.clipped += np.any(clipped != actions, axis=1)
+        self.commands = clipped * self.position_limits
+        p0 = self.positions
+        p1, pos_lim, rate_lim = actuator_step_batch(
+            p0, self.commands, self.control_dt, self.position_limits, self.rate_limits,
+            self.time_constants,
+        )
+        self.rates = (p1 - p0) / self.control_dt
+        self.positions = p1
+        self.position_hits += np.any(pos_lim, axis=1)
+        self.rate_hits += np.any(rate_lim, axis=1)
+        self.steps += 1
+        u = np.zeros_like(self.u_prev)
+        u[:, self._pos_channel] = p1
+        u[:, self._rate_channel] = self.rates * self.seconds_per_chord
+        self.sensor_values = self._sample_sensors(slice(None))
+        u[:, self._gust_channel] = self.sensor_values[:, 0]
+        self.x = self.x @ self._at + self.u_prev @ self._bt
+        self.y = self.x @ self._ct + u @ self._dt
+        self.u_prev = u
+
+    # ------------------------------------------------------------------ outputs
+    @property
+    def cl(self) -> np.ndarray:
+        """Lift coefficients, ``(N,)``."""
+        return self.y[:, 0]
+
+    @property
+    def cm(self) -> np.ndarray:
+        """Quarter-chord moment coefficients (nose-up), ``(N,)``."""
+        return self.y[:, 1]
+
+    @property
+    def ch(self) -> np.ndarray:
+        """Hinge moment coefficients, ``(N,)``."""
+        return self.y[:, 2]
+
+    def load_time(self) -> np.ndarray:
+        """Time of the loads: the midpoint of the last solver step of the period [s], ``(N,)``.
+
+        (The model's outputs are those of the last solver step of each control period.)
+        """
+        dt_s = self.control_dt / self.config.control_period
+        return np.where(self.steps > 0, (self.steps * self.config.control_period - 0.5) * dt_s, 0.0)
+
+    def observations(self, rngs=None) -> np.ndarray:
+        """Scaled float32 observations ``(N, n_obs)`` (noise drawn from ``rngs[i]``)."""
+        cl_s, cm_s, up_s, dcp_s = self.scales
+        parts = [
+            self.y[:, 0:1] / cl_s,
+            self.y[:, 1:2] / cm_s,
+            self.positions / self.position_limits,
+            self.rates / self.rate_limits,
+            self.sensor_values[:, 1:] / up_s,
+        ]
+        if self.n_taps:
+            parts.append(self.y[:, 3 : 3 + self.n_taps] / dcp_s)
+        obs = np.concatenate(parts, axis=1)
+        noise = self.config.observation_noise
+        if noise > 0.0:
+            obs = obs + noise * np.stack([r.standard_normal(obs.shape[1]) for r in rngs])
+        return np.clip(obs, -self.obs_high, self.obs_high).astype(np.float32)
+
+    def reward_terms(self, terminated: np.ndarray) -> dict[str, np.ndarray]:
+        """Named reward terms, each ``(N,)``; their sum is the reward."""
+        cfg = self.config
+        cl_s, cm_s, _, _ = self.scales
+        p = self.positions / self.position_limits
+        r = self.rates / self.rate_limits
+        return {
+            "cl": -cfg.reward_cl * (self.y[:, 0] / cl_s) ** 2,
+            "cm": -cfg.reward_cm * (self.y[:, 1] / cm_s) ** 2,
+            "effort": -cfg.reward_effort * np.sum(p * p, axis=1),
+            "rate": -cfg.reward_rate * np.sum(r * r, axis=1),
+            "termination": np.where(terminated, -cfg.termination_penalty, 0.0),
+        }
+
+    def end_flags(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(terminated, truncated)``, each ``(N,)`` bool."""
+        limit = self.config.cl_limit
+        terminated = (
+            np.abs(self.y[:, 0]) > limit if limit is not None else np.zeros(self.num_envs, bool)
+        )
+        truncated = ~terminated & (self.steps >= self.max_steps)
+        return terminated, truncated
+
+    def info_arrays(self) -> dict[str, Any]:
+        """Physical quantities of every airfoil as arrays ``(N,)`` (or ``(N, n_act)``)."""
+        c = self.config.chord
+        q = self.dynamic_pressure
+        time_s = self.load_time()
+        return {
+            "time_s": time_s,
+            "chords_traveled": time_s / self.seconds_per_chord,
+            "cl": self.y[:, 0].copy(),
+            "cm": self.y[:, 1].copy(),
+            "ch": self.y[:, 2].copy(),
+            "lift_per_span": q * c * self.y[:, 0],
+            "moment_per_span": q * c * c * self.y[:, 1],
+            "hinge_moment_per_span": q * c * c * self.y[:, 2],
+            "gust_le_mps": self.sensor_values[:, 0] * self.airspeed,
+            "actuator_position": self.positions.copy(),
+            "actuator_rate": self.rates.copy(),
+            "actuator_command": self.commands.copy(),
+            "clipped_actions": self.clipped.copy(),
+            "position_limit_hits": self.position_hits.copy(),
+            "rate_limit_hits": self.rate_hits.copy(),
+        }
