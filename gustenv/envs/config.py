@@ -408,11 +408,6 @@ class GustEnvConfig:
         # the flight condition validates mach, chord, speed_of_sound and airspeed
         self.flight  # noqa: B018
         s(self, "fidelity", _choice("fidelity", self.fidelity, FIDELITIES))
-        if self.fidelity == "rom" and self.control_period * self.dt < 0.04:
-            raise ValueError(
-                "fidelity 'rom' needs a control period control_period * dt >= 0.04 chords "
-                f"(got {self.control_period} * {self.dt:g}); use fidelity='full' for finer steps"
-            )
         s(self, "n_panels", _integer("n_panels", self.n_panels, 2, 400))
         s(self, "dt", _in_range("dt", self.dt, 0.0, 1.0, "chords travelled", open_low=True))
         s(self, "control_period", _integer("control_period", self.control_period, 1, 1000))
@@ -480,6 +475,12 @@ class GustEnvConfig:
         s(self, "report_uncontrolled", bool(self.report_uncontrolled))
 
     # ------------------------------------------------------------------ derived
+        if self.fidelity == "rom" and self.control_period * self.dt < 0.04:
+            raise ValueError(
+                "fidelity 'rom' needs a control period control_period * dt >= 0.04 chords "
+                f"(got {self.control_period} * {self.dt:g}); use fidelity='full' for finer steps"
+            )
+
     @property
     def flight(self) -> FlightCondition:
         """The dimensional flight condition (airspeed, c/U, dynamic pressure, ...)."""
