@@ -21,6 +21,7 @@ def _register_gymnasium_envs() -> None:
         register(
             id=ENV_ID,
             entry_point="gustenv.envs.gust_alleviation:GustAlleviationEnv",
+            vector_entry_point="gustenv.envs.vector:GustAlleviationVectorEnv",
             nondeterministic=False,
         )
 

@@ -71,6 +71,7 @@ def register_envs() -> None:
     register(
         id=ENV_ID,
         entry_point="gustenv.envs.gust_alleviation:GustAlleviationEnv",
+        vector_entry_point="gustenv.envs.vector:GustAlleviationVectorEnv",
         nondeterministic=False,
     )
 

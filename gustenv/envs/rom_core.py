@@ -65,8 +65,13 @@ class RomCore:
     """
 
     def __init__(self, config: GustEnvConfig, num_envs: int, model=None):
-        from gustenv.envs.gust_alleviation import CL_SCALE, CM_SCALE, DCP_SCALE, OBS_BOUND
-        from gustenv.envs.gust_alleviation import UPWASH_SCALE
+        from gustenv.envs.gust_alleviation import (
+            CL_SCALE,
+            CM_SCALE,
+            DCP_SCALE,
+            OBS_BOUND,
+            UPWASH_SCALE,
+        )
         from gustenv.rom import INPUTS, load
 
         if model is None:
@@ -170,7 +175,11 @@ class RomCore:
         self.commands = clipped * self.position_limits
         p0 = self.positions
         p1, pos_lim, rate_lim = actuator_step_batch(
-            p0, self.commands, self.control_dt, self.position_limits, self.rate_limits,
+            p0,
+            self.commands,
+            self.control_dt,
+            self.position_limits,
+            self.rate_limits,
             self.time_constants,
         )
         self.rates = (p1 - p0) / self.control_dt

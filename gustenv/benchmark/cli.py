@@ -1,0 +1,185 @@
+"""The ``gustenv benchmark`` sub-command.
+
+``gustenv benchmark --controllers zero,pid,feedforward,lqg --suite cs25-1cos --out DIR
+[--fidelity rom|full] [--no-progress] [--no-plots] [--model PATH [--vecnormalize PATH]
+[--algo ppo] [--model-name NAME]]`` builds the controllers with
+:func:`gustenv.control.make_controller` (once per case, with the case's configuration), adds a
+trained Stable-Baselines3 model if given, runs the suite, writes ``results.csv``, ``summary.md``
+and the plots into ``DIR`` and prints the per-controller table.
+
+The exit code is 0 once the suite has run, whatever the controllers did (a failing controller is
+a row of the report); 2 for bad arguments (unknown controller, missing model file,
+stable-baselines3 not installed for ``--model``).
+"""
+
+from __future__ import annotations
+
+import argparse
+import functools
+import sys
+from pathlib import Path
+
+from gustenv.benchmark.suites import SUITES
+
+__all__ = ["add_benchmark_parser", "DEFAULT_CONTROLLERS", "parse_controller_names"]
+
+#: controllers run when ``--controllers`` is not given
+DEFAULT_CONTROLLERS = "zero,pid,feedforward,lqg"
+#: names of :func:`gustenv.control.make_controller` when the module publishes no list
+_CONTRACT_NAMES = ("zero", "pid", "feedforward", "lqg")
+
+
+class _UsageError(ValueError):
+    """A bad argument: reported on stderr, exit code 2."""
+
+
+def parse_controller_names(text: str) -> list[str]:
+    """Split ``"zero,pid"`` into names (blanks ignored; duplicates refused).
+
+    Parameters
+    ----------
+    text : str
+        Comma-separated names.
+
+    Returns
+    -------
+    list of str
+        The names in order.
+    """
+    names = [n.strip() for n in text.split(",") if n.strip()]
+    duplicates = sorted({n for n in names if names.count(n) > 1})
+    if duplicates:
+        raise _UsageError(f"controller names given more than once: {duplicates}")
+    return names
+
+
+def _known_names(control) -> tuple[str, ...]:
+    """Controller names that ``control.make_controller`` accepts."""
+    for attr in ("CONTROLLERS", "CONTROLLER_NAMES"):
+        names = getattr(control, attr, None)
+        if names is not None:
+            return tuple(names)
+    available = getattr(control, "available_controllers", None)
+    if callable(available):
+        return tuple(available())
+    return _CONTRACT_NAMES
+
+
+def _build_controllers(args: argparse.Namespace) -> dict:
+    from gustenv.benchmark.runner import REFERENCE, load_sb3_controller
+
+    names = parse_controller_names(args.controllers)
+    if not names and args.model is None:
+        raise _UsageError("nothing to benchmark: give --controllers and/or --model")
+    if args.vecnormalize is not None and args.model is None:
+        raise _UsageError("--vecnormalize needs --model")
+    controllers: dict = {}
+    if names:
+        try:
+            from gustenv import control
+        except ImportError as exc:
+            raise _UsageError(f"gustenv.control could not be imported ({exc})") from exc
+        make_controller = getattr(control, "make_controller", None)
+        if not callable(make_controller):
+            raise _UsageError("gustenv.control has no make_controller function")
+        known = _known_names(control)
+        unknown = [n for n in names if n not in known]
+        if unknown:
+            raise _UsageError(f"unknown controller(s) {unknown}; choose from {list(known)}")
+        for name in names:
+            controllers[name] = functools.partial(make_controller, name)
+    if args.model is not None:
+        label = args.model_name or Path(args.model).stem
+        if label in controllers or label == REFERENCE:
+            raise _UsageError(f"--model-name {label!r} clashes with another controller name")
+        try:
+            controllers[label] = load_sb3_controller(args.model, args.vecnormalize, args.algo)
+        except (ImportError, FileNotFoundError, ValueError) as exc:
+            raise _UsageError(str(exc)) from exc
+    return controllers
+
+
+def _cmd_benchmark(args: argparse.Namespace) -> int:
+    from gustenv.benchmark.report import format_summary_table, write_report
+    from gustenv.benchmark.runner import run_suite
+    from gustenv.benchmark.suites import make_suite
+
+    try:
+        controllers = _build_controllers(args)
+    except _UsageError as exc:
+        print(f"gustenv benchmark: error: {exc}", file=sys.stderr)
+        return 2
+    cases = make_suite(args.suite, fidelity=args.fidelity)
+    results = run_suite(cases, controllers, progress=not args.no_progress)
+    fidelity = cases[0].config.fidelity if cases else args.fidelity
+    paths = write_report(
+        results,
+        args.out,
+        plots=not args.no_plots,
+        title=f"Benchmark {args.suite} ({fidelity})",
+    )
+    print(format_summary_table(results))
+    failed = sum(1 for r in results if r.failed)
+    if failed:
+        print(f"{failed} run(s) failed; see {paths['summary']}")
+    for path in paths.values():
+        print(f"wrote {path}")
+    return 0
+
+
+def add_benchmark_parser(subparsers) -> argparse.ArgumentParser:
+    """Add the ``benchmark`` sub-command to an argparse sub-parser collection.
+
+    Parameters
+    ----------
+    subparsers : argparse._SubParsersAction
+        What ``ArgumentParser.add_subparsers()`` returned.
+
+    Returns
+    -------
+    argparse.ArgumentParser
+        The new sub-parser; its ``func`` default runs the benchmark and returns the exit code.
+    """
+    p = subparsers.add_parser(
+        "benchmark",
+        help="run controllers through a fixed gust suite (results.csv, summary.md, plots)",
+        description=__doc__.split("\n\n")[0],
+    )
+    p.add_argument(
+        "--controllers",
+        default=DEFAULT_CONTROLLERS,
+        help=f"comma-separated names for gustenv.control.make_controller "
+        f"(default {DEFAULT_CONTROLLERS}); '' for none",
+    )
+    p.add_argument(
+        "--suite",
+        choices=list(SUITES),
+        default="cs25-1cos",
+        help="gust suite (default cs25-1cos)",
+    )
+    p.add_argument("--out", default="benchmark", help="output directory (default: benchmark)")
+    p.add_argument(
+        "--fidelity",
+        choices=["rom", "full"],
+        default=None,
+        help="aerodynamic model (default: the suite's, rom)",
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    p.add_argument("--no-plots", action="store_true", help="write the tables only")
+    p.add_argument("--model", default=None, help="a trained Stable-Baselines3 model (.zip)")
+    p.add_argument(
+        "--vecnormalize",
+        default=None,
+        help="VecNormalize statistics saved with the model (observations normalised, frozen)",
+    )
+    p.add_argument(
+        "--algo",
+        choices=["ppo", "sac", "td3", "a2c", "ddpg"],
+        default="ppo",
+        help="algorithm of --model (default ppo)",
+    )
+    p.add_argument(
+        "--model-name", default=None, help="label of --model in the tables (default: file stem)"
+    )
+    p.set_defaults(func=_cmd_benchmark)
+    return p

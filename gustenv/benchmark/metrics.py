@@ -1,0 +1,292 @@
+r"""Evaluation metrics of one benchmark episode, from its time histories.
+
+For a controller flown through a case, with one sample per control step (time on the last axis):
+
+* load deviations :math:`\Delta c_l = c_l - c_{l,0}` and :math:`\Delta c_m = c_m - c_{m,0}` from
+  the undisturbed values :data:`UNDISTURBED_CL` = :data:`UNDISTURBED_CM` = 0 (the airfoil trims
+  at zero lift and moment in calm air), with their peak :math:`\max_k |\Delta c_l|` and RMS
+  :math:`\sqrt{\frac1K \sum_k \Delta c_l^2}` over the episode [-];
+* reductions against the uncontrolled run on the same case,
+  :math:`1 - \text{peak}_\text{ctrl}/\text{peak}_\text{zero}` (and the same for the RMS and
+  the cost): 1 is a perfect alleviation, 0 none, negative an amplification;
+* the largest actuator deflection [deg] and rate [deg/s] over the surfaces (the flap for the
+  default actuator), sampled at the ends of the control steps;
+* whether a position or rate limit was active (the env's counters of solver steps with a limit
+  active);
+* the quadratic cost :math:`J = -\sum_k \sum_i r_{i,k}` of the env's reward terms (lift, moment,
+  effort, rate, termination), so that controllers tuned on that objective (LQG, a learned
+  policy) can be compared on it; :math:`J \ge 0`.
+
+Everything here is numpy on plain arrays (no env, no plotting).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+__all__ = [
+    "UNDISTURBED_CL",
+    "UNDISTURBED_CM",
+    "History",
+    "EpisodeMetrics",
+    "Reductions",
+    "peak_deviation",
+    "rms_deviation",
+    "reduction",
+    "quadratic_cost",
+    "episode_metrics",
+    "reductions",
+]
+
+#: lift coefficient of the undisturbed airfoil (no gust, surfaces at 0) [-]
+UNDISTURBED_CL = 0.0
+#: quarter-chord moment coefficient of the undisturbed airfoil [-]
+UNDISTURBED_CM = 0.0
+
+
+@dataclass(frozen=True)
+class History:
+    """Time histories of one episode, one sample per control step (time on the last axis).
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Time of the loads, shape ``(K,)`` [s].
+    cl, cm, ch : numpy.ndarray
+        Lift, quarter-chord moment (nose up) and hinge-moment coefficients, shape ``(K,)`` [-].
+    gust_le : numpy.ndarray
+        Gust upwash at the leading edge, shape ``(K,)`` [m/s].
+    actions : numpy.ndarray
+        Normalised actions sent to the env, shape ``(n_act, K)`` [-].
+    positions : numpy.ndarray
+        Actuator positions at the end of each control step, shape ``(n_act, K)`` [rad].
+    rates : numpy.ndarray
+        Actuator rates at the end of each control step, shape ``(n_act, K)`` [rad/s].
+    reward_terms : dict of str to numpy.ndarray
+        The env's reward terms per step (``info["reward_terms"]``), each shape ``(K,)`` [-].
+    position_limit_hits, rate_limit_hits : int
+        The env's counters at the end of the episode (solver steps with a limit active) [-].
+    clipped_actions : int
+        Actions outside [-1, 1] that the env clipped [-].
+    surfaces : tuple of str
+        Surface names in action order.
+    """
+
+    t: np.ndarray
+    cl: np.ndarray
+    cm: np.ndarray
+    ch: np.ndarray
+    gust_le: np.ndarray
+    actions: np.ndarray
+    positions: np.ndarray
+    rates: np.ndarray
+    reward_terms: dict[str, np.ndarray] = field(default_factory=dict)
+    position_limit_hits: int = 0
+    rate_limit_hits: int = 0
+    clipped_actions: int = 0
+    surfaces: tuple[str, ...] = ("flap",)
+
+    @property
+    def steps(self) -> int:
+        """Number K of control steps recorded [-]."""
+        return int(np.size(self.t))
+
+
+@dataclass(frozen=True)
+class EpisodeMetrics:
+    """Metrics of one episode (see the module docstring); NaN where undefined (no steps).
+
+    Attributes
+    ----------
+    peak_dcl, rms_dcl : float
+        Peak and RMS of ``|c_l - c_l0|`` [-].
+    peak_dcm, rms_dcm : float
+        Peak and RMS of ``|c_m - c_m0|`` [-].
+    peak_flap_deg : float
+        Largest ``|position|`` over the surfaces and steps [deg].
+    peak_flap_rate_deg_s : float
+        Largest ``|rate|`` over the surfaces and steps [deg/s].
+    position_limit_hits, rate_limit_hits : int
+        Solver steps with a position / rate limit active [-].
+    limit_hit : bool
+        A position or rate limit was active at least once.
+    clipped_actions : int
+        Actions the env clipped to [-1, 1] [-].
+    cost : float
+        Quadratic cost ``J = -sum of the reward terms`` over the episode, >= 0 [-].
+    steps : int
+        Control steps [-].
+    """
+
+    peak_dcl: float
+    rms_dcl: float
+    peak_dcm: float
+    rms_dcm: float
+    peak_flap_deg: float
+    peak_flap_rate_deg_s: float
+    position_limit_hits: int
+    rate_limit_hits: int
+    limit_hit: bool
+    clipped_actions: int
+    cost: float
+    steps: int
+
+
+@dataclass(frozen=True)
+class Reductions:
+    """Reductions ``1 - controlled / uncontrolled`` of one episode [-] (NaN if undefined)."""
+
+    peak_cl: float
+    rms_cl: float
+    peak_cm: float
+    rms_cm: float
+    cost: float
+
+
+def peak_deviation(values, reference: float = 0.0) -> float:
+    """Peak ``max_k |x_k - x_0|`` of a series, NaN for an empty one.
+
+    Parameters
+    ----------
+    values : array_like
+        Series, shape ``(K,)``.
+    reference : float, optional
+        Undisturbed value ``x_0``.
+
+    Returns
+    -------
+    float
+        The peak absolute deviation.
+    """
+    x = np.asarray(values, dtype=np.float64).reshape(-1)
+    if x.size == 0:
+        return math.nan
+    return float(np.max(np.abs(x - reference)))
+
+
+def rms_deviation(values, reference: float = 0.0) -> float:
+    """Root mean square ``sqrt(mean_k (x_k - x_0)^2)`` of a series, NaN for an empty one.
+
+    Parameters
+    ----------
+    values : array_like
+        Series, shape ``(K,)``.
+    reference : float, optional
+        Undisturbed value ``x_0``.
+
+    Returns
+    -------
+    float
+        The RMS deviation.
+    """
+    x = np.asarray(values, dtype=np.float64).reshape(-1)
+    if x.size == 0:
+        return math.nan
+    return float(np.sqrt(np.mean((x - reference) ** 2)))
+
+
+def reduction(controlled: float, uncontrolled: float) -> float:
+    """Relative reduction ``1 - controlled / uncontrolled``.
+
+    Parameters
+    ----------
+    controlled : float
+        Metric of the controlled run (peak, RMS or cost), >= 0.
+    uncontrolled : float
+        The same metric of the uncontrolled run on the same case.
+
+    Returns
+    -------
+    float
+        1 for a perfect alleviation, 0 for none (exactly 0 when the two are equal), negative for
+        an amplification; NaN if either is not finite or ``uncontrolled`` is 0.
+    """
+    a, b = float(controlled), float(uncontrolled)
+    if not (math.isfinite(a) and math.isfinite(b)) or b == 0.0:
+        return math.nan
+    if a == b:
+        return 0.0
+    return 1.0 - a / b
+
+
+def quadratic_cost(reward_terms: dict[str, np.ndarray]) -> float:
+    """Cost ``J = -sum_k sum_i r_{i,k}`` of the env's reward terms over an episode.
+
+    Parameters
+    ----------
+    reward_terms : dict of str to array_like
+        Reward terms per step (each shape ``(K,)``), as ``info["reward_terms"]`` of the env.
+
+    Returns
+    -------
+    float
+        J [-]; 0 for no terms.
+    """
+    total = 0.0
+    for values in reward_terms.values():
+        total += float(np.sum(np.asarray(values, dtype=np.float64)))
+    return -total
+
+
+def episode_metrics(history: History) -> EpisodeMetrics:
+    """Metrics of one episode from its histories.
+
+    Parameters
+    ----------
+    history : History
+        The episode.
+
+    Returns
+    -------
+    EpisodeMetrics
+        Peaks, RMS, actuator extremes, limit flags and cost.
+    """
+    positions = np.asarray(history.positions, dtype=np.float64)
+    rates = np.asarray(history.rates, dtype=np.float64)
+    peak_position = float(np.max(np.abs(positions))) if positions.size else math.nan
+    peak_rate = float(np.max(np.abs(rates))) if rates.size else math.nan
+    position_hits = int(history.position_limit_hits)
+    rate_hits = int(history.rate_limit_hits)
+    return EpisodeMetrics(
+        peak_dcl=peak_deviation(history.cl, UNDISTURBED_CL),
+        rms_dcl=rms_deviation(history.cl, UNDISTURBED_CL),
+        peak_dcm=peak_deviation(history.cm, UNDISTURBED_CM),
+        rms_dcm=rms_deviation(history.cm, UNDISTURBED_CM),
+        peak_flap_deg=math.degrees(peak_position),
+        peak_flap_rate_deg_s=math.degrees(peak_rate),
+        position_limit_hits=position_hits,
+        rate_limit_hits=rate_hits,
+        limit_hit=position_hits > 0 or rate_hits > 0,
+        clipped_actions=int(history.clipped_actions),
+        cost=quadratic_cost(history.reward_terms) if history.steps else math.nan,
+        steps=history.steps,
+    )
+
+
+def reductions(metrics: EpisodeMetrics, uncontrolled: EpisodeMetrics | None) -> Reductions:
+    """Reductions of an episode's peak / RMS loads and cost against the uncontrolled run.
+
+    Parameters
+    ----------
+    metrics : EpisodeMetrics
+        The controlled episode.
+    uncontrolled : EpisodeMetrics or None
+        The uncontrolled (zero-action) episode on the same case; None gives NaN everywhere.
+
+    Returns
+    -------
+    Reductions
+        ``1 - controlled / uncontrolled`` of each metric.
+    """
+    if uncontrolled is None:
+        return Reductions(math.nan, math.nan, math.nan, math.nan, math.nan)
+    return Reductions(
+        peak_cl=reduction(metrics.peak_dcl, uncontrolled.peak_dcl),
+        rms_cl=reduction(metrics.rms_dcl, uncontrolled.rms_dcl),
+        peak_cm=reduction(metrics.peak_dcm, uncontrolled.peak_dcm),
+        rms_cm=reduction(metrics.rms_dcm, uncontrolled.rms_dcm),
+        cost=reduction(metrics.cost, uncontrolled.cost),
+    )

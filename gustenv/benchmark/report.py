@@ -1,0 +1,502 @@
+"""Tables and plots of benchmark results.
+
+:func:`write_report` writes into a folder
+
+* ``results.csv``: one row per controller and case (the reference "uncontrolled" included),
+  columns :data:`CSV_COLUMNS` with units in the names (``_m``, ``_mps``, ``_s``, ``_deg``,
+  ``_deg_s``; the others are non-dimensional): load peaks and RMS [-], reductions
+  ``1 - controlled / uncontrolled`` as fractions [-], actuator extremes, limit counters, cost J,
+  and ``failed`` / ``message``;
+* ``summary.md``: per controller the mean peak and RMS reductions (in %, over the cases it did not
+  fail), the mean cost, the cases with a limit hit and the failed cases; then per case the
+  peak-lift reduction of every controller;
+* ``lift_histories.png`` (``c_l(t)`` per case, all controllers), ``flap_histories.png``
+  (actuator positions [deg]) and ``reductions.png`` (bar chart of the mean reductions).
+
+matplotlib is imported only by the plotting functions, with the Agg canvas (no window, no global
+backend change).
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+from gustenv.benchmark.runner import REFERENCE, BenchmarkResult
+
+__all__ = [
+    "CSV_COLUMNS",
+    "write_results_csv",
+    "summary_rows",
+    "format_summary_table",
+    "format_case_table",
+    "format_summary_markdown",
+    "plot_lift_histories",
+    "plot_flap_histories",
+    "plot_reductions",
+    "write_report",
+]
+
+#: columns of results.csv, in order (units in the names)
+CSV_COLUMNS = (
+    "case",
+    "family",
+    "controller",
+    "mach",
+    "gradient_m",
+    "amplitude_mps",
+    "duration_s",
+    "peak_dcl",
+    "rms_dcl",
+    "peak_dcm",
+    "rms_dcm",
+    "peak_reduction_cl",
+    "rms_reduction_cl",
+    "peak_reduction_cm",
+    "rms_reduction_cm",
+    "peak_flap_deg",
+    "peak_flap_rate_deg_s",
+    "position_limit_hits",
+    "rate_limit_hits",
+    "limit_hit",
+    "clipped_actions",
+    "cost",
+    "cost_reduction",
+    "steps",
+    "failed",
+    "message",
+)
+
+
+def _cell(value) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, (bool, np.bool_)):
+        return "true" if value else "false"
+    if isinstance(value, (int, np.integer)):
+        return str(int(value))
+    if isinstance(value, (float, np.floating)):
+        return "nan" if math.isnan(value) else f"{float(value):.9g}"
+    return str(value)
+
+
+def write_results_csv(results: Sequence[BenchmarkResult], path: str | Path) -> Path:
+    """Write the result rows as CSV (header :data:`CSV_COLUMNS`).
+
+    Parameters
+    ----------
+    results : sequence of BenchmarkResult
+        The rows.
+    path : str or Path
+        Output file; parent folders are created.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    with path.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(CSV_COLUMNS)
+        for row in results:
+            writer.writerow([_cell(getattr(row, name)) for name in CSV_COLUMNS])
+    return path
+
+
+# ---------------------------------------------------------------------- tables
+def _controllers(results: Sequence[BenchmarkResult]) -> list[str]:
+    names: list[str] = []
+    for row in results:
+        if row.controller not in names:
+            names.append(row.controller)
+    return names
+
+
+def _cases(results: Sequence[BenchmarkResult]) -> list[str]:
+    names: list[str] = []
+    for row in results:
+        if row.case not in names:
+            names.append(row.case)
+    return names
+
+
+def _mean(values: list[float]) -> float:
+    finite = [v for v in values if math.isfinite(v)]
+    return float(np.mean(finite)) if finite else math.nan
+
+
+def summary_rows(results: Sequence[BenchmarkResult]) -> list[dict[str, float | int | str]]:
+    """Aggregates per controller, in order of appearance.
+
+    Means are over the cases the controller did not fail (and where the reduction is defined).
+
+    Parameters
+    ----------
+    results : sequence of BenchmarkResult
+        The rows.
+
+    Returns
+    -------
+    list of dict
+        Keys ``controller``, ``cases``, ``failed``, ``limit_hits`` (cases with a limit hit),
+        ``mean_peak_reduction_cl``, ``mean_rms_reduction_cl``, ``mean_peak_reduction_cm``,
+        ``mean_rms_reduction_cm``, ``mean_cost_reduction`` (fractions) and ``mean_cost``.
+    """
+    out = []
+    for name in _controllers(results):
+        rows = [r for r in results if r.controller == name]
+        ok = [r for r in rows if not r.failed]
+        out.append(
+            {
+                "controller": name,
+                "cases": len(rows),
+                "failed": len(rows) - len(ok),
+                "limit_hits": sum(1 for r in ok if r.limit_hit),
+                "mean_peak_reduction_cl": _mean([r.peak_reduction_cl for r in ok]),
+                "mean_rms_reduction_cl": _mean([r.rms_reduction_cl for r in ok]),
+                "mean_peak_reduction_cm": _mean([r.peak_reduction_cm for r in ok]),
+                "mean_rms_reduction_cm": _mean([r.rms_reduction_cm for r in ok]),
+                "mean_cost": _mean([r.cost for r in ok]),
+                "mean_cost_reduction": _mean([r.cost_reduction for r in ok]),
+            }
+        )
+    return out
+
+
+def _percent(value: float) -> str:
+    return "n/a" if not math.isfinite(value) else f"{100.0 * value:.1f}"
+
+
+def _number(value: float) -> str:
+    return "n/a" if not math.isfinite(value) else f"{value:.4g}"
+
+
+def _markdown(header: list[str], rows: list[list[str]], align: list[str]) -> str:
+    lines = ["| " + " | ".join(header) + " |"]
+    lines.append("|" + "|".join(":---" if a == "l" else "---:" for a in align) + "|")
+    lines.extend("| " + " | ".join(r) + " |" for r in rows)
+    return "\n".join(lines)
+
+
+def format_summary_table(results: Sequence[BenchmarkResult]) -> str:
+    """Markdown table of the per-controller aggregates (:func:`summary_rows`).
+
+    Parameters
+    ----------
+    results : sequence of BenchmarkResult
+        The rows.
+
+    Returns
+    -------
+    str
+        The table (reductions in %).
+    """
+    header = [
+        "controller",
+        "peak ΔC_l red. [%]",
+        "RMS ΔC_l red. [%]",
+        "peak ΔC_m red. [%]",
+        "RMS ΔC_m red. [%]",
+        "mean cost J [-]",
+        "cost red. [%]",
+        "limit hit [cases]",
+        "failed [cases]",
+    ]
+    rows = [
+        [
+            str(s["controller"]),
+            _percent(s["mean_peak_reduction_cl"]),
+            _percent(s["mean_rms_reduction_cl"]),
+            _percent(s["mean_peak_reduction_cm"]),
+            _percent(s["mean_rms_reduction_cm"]),
+            _number(s["mean_cost"]),
+            _percent(s["mean_cost_reduction"]),
+            f"{s['limit_hits']}",
+            f"{s['failed']}/{s['cases']}",
+        ]
+        for s in summary_rows(results)
+    ]
+    return _markdown(header, rows, ["l"] + ["r"] * (len(header) - 1))
+
+
+def format_case_table(results: Sequence[BenchmarkResult]) -> str:
+    """Markdown table: per case the uncontrolled peak ΔC_l and each controller's reduction.
+
+    Parameters
+    ----------
+    results : sequence of BenchmarkResult
+        The rows.
+
+    Returns
+    -------
+    str
+        The table (reductions in %, "failed" where a controller failed).
+    """
+    controllers = [c for c in _controllers(results) if c != REFERENCE]
+    by_key = {(r.case, r.controller): r for r in results}
+    header = ["case", "uncontrolled peak ΔC_l [-]"] + [f"{c} [%]" for c in controllers]
+    rows = []
+    for case in _cases(results):
+        ref = by_key.get((case, REFERENCE))
+        line = [case, "failed" if ref is None or ref.failed else _number(ref.peak_dcl)]
+        for name in controllers:
+            row = by_key.get((case, name))
+            if row is None:
+                line.append("")
+            elif row.failed:
+                line.append("failed")
+            else:
+                line.append(_percent(row.peak_reduction_cl))
+        rows.append(line)
+    return _markdown(header, rows, ["l"] + ["r"] * (len(header) - 1))
+
+
+def format_summary_markdown(results: Sequence[BenchmarkResult], title: str = "Benchmark") -> str:
+    """The content of ``summary.md``: both tables, the failures and the definitions.
+
+    Parameters
+    ----------
+    results : sequence of BenchmarkResult
+        The rows.
+    title : str, optional
+        Heading.
+
+    Returns
+    -------
+    str
+        Markdown text.
+    """
+    parts = [
+        f"# {title}",
+        "",
+        f"{len(_cases(results))} cases. Reductions are `1 - controlled / uncontrolled` on the "
+        "same case, in %, averaged over the cases a controller did not fail (100 % is a perfect "
+        "alleviation, negative an amplification; failed runs are marked x in the plots). ΔC_l "
+        "and ΔC_m are the deviations from the undisturbed values (0); J is the quadratic cost, "
+        "minus the sum of the env's reward terms over the episode; a limit hit is a case in "
+        "which the actuator's position or rate limit was active. The uncontrolled quarter-chord "
+        "moment of the thin airfoil is small (zero in quasi-steady flow), so ΔC_m reductions can "
+        "be large and negative; compare the peaks in results.csv.",
+        "",
+        "## Per controller",
+        "",
+        format_summary_table(results),
+        "",
+        "## Peak lift reduction per case",
+        "",
+        format_case_table(results),
+    ]
+    failures = [r for r in results if r.failed]
+    if failures:
+        parts += ["", "## Failures", ""]
+        parts += [f"* {r.controller} on {r.case}: {r.message}" for r in failures]
+    return "\n".join(parts) + "\n"
+
+
+# ---------------------------------------------------------------------- plots
+def _figure(n_panels: int, panel_size=(3.2, 2.4)):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    ncols = max(1, min(n_panels, 6))
+    nrows = max(1, math.ceil(n_panels / ncols))
+    fig = Figure(figsize=(panel_size[0] * ncols, panel_size[1] * nrows + 0.8))
+    FigureCanvasAgg(fig)
+    axes = np.atleast_1d(fig.subplots(nrows, ncols, squeeze=False).ravel())
+    return fig, axes
+
+
+def _colors(names: list[str]) -> dict[str, str]:
+    cycle = [f"C{i}" for i in range(10)]
+    colors = {REFERENCE: "k"}
+    others = [n for n in names if n != REFERENCE]
+    for i, name in enumerate(others):
+        colors[name] = cycle[i % len(cycle)]
+    return colors
+
+
+def _plot_histories(results, path, quantity: str, ylabel: str, title: str) -> Path:
+    cases = _cases(results)
+    names = _controllers(results)
+    colors = _colors(names)
+    fig, axes = _figure(max(1, len(cases)))
+    handles: dict[str, object] = {}
+    for ax, case in zip(axes, cases, strict=False):
+        for row in (r for r in results if r.case == case):
+            h = row.history
+            if h is None or h.steps == 0:
+                continue
+            style = "--" if row.is_reference else "-"
+            if quantity == "cl":
+                (line,) = ax.plot(h.t, h.cl, style, color=colors[row.controller], lw=1.1)
+                handles.setdefault(row.controller, line)
+            else:
+                if row.is_reference:
+                    continue  # surfaces held at 0
+                styles = ["-", ":", "-."]
+                for i, surface in enumerate(h.surfaces):
+                    (line,) = ax.plot(
+                        h.t,
+                        np.degrees(h.positions[i]),
+                        styles[i % len(styles)],
+                        color=colors[row.controller],
+                        lw=1.1,
+                    )
+                    key = row.controller if len(h.surfaces) == 1 else f"{row.controller} {surface}"
+                    handles.setdefault(key, line)
+            if row.failed:  # mark where the run stopped
+                y = h.cl if quantity == "cl" else np.degrees(h.positions[0])
+                ax.plot(h.t[-1:], y[-1:], "x", color=colors[row.controller], ms=7)
+        ax.set_title(case, fontsize="small")
+        ax.grid(alpha=0.3)
+        ax.tick_params(labelsize="x-small")
+        ax.set_xlabel("t [s]", fontsize="x-small")
+        ax.set_ylabel(ylabel, fontsize="x-small")
+    for ax in axes[len(cases) :]:
+        ax.set_visible(False)
+    height = fig.get_figheight()
+    fig.suptitle(title, y=1.0 - 0.08 / height, fontsize="medium", va="top")
+    if handles:
+        fig.legend(
+            list(handles.values()),
+            list(handles.keys()),
+            loc="upper center",
+            bbox_to_anchor=(0.5, 1.0 - 0.35 / height),
+            ncol=min(len(handles), 6),
+            fontsize="small",
+            frameon=False,
+        )
+    fig.tight_layout(rect=(0, 0, 1, 1.0 - 0.75 / height))
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=90)
+    return path
+
+
+def plot_lift_histories(results: Sequence[BenchmarkResult], path: str | Path) -> Path:
+    """Lift coefficient histories, one panel per case, every controller (PNG).
+
+    Parameters
+    ----------
+    results : sequence of BenchmarkResult
+        Rows with histories.
+    path : str or Path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    return _plot_histories(results, path, "cl", "c_l [-]", "lift, uncontrolled (dashed) vs controlled")
+
+
+def plot_flap_histories(results: Sequence[BenchmarkResult], path: str | Path) -> Path:
+    """Actuator position histories [deg], one panel per case, every controller (PNG).
+
+    Parameters
+    ----------
+    results : sequence of BenchmarkResult
+        Rows with histories.
+    path : str or Path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    return _plot_histories(results, path, "flap", "position [deg]", "actuator positions")
+
+
+def plot_reductions(results: Sequence[BenchmarkResult], path: str | Path) -> Path:
+    """Bar chart of the mean peak and RMS ΔC_l reductions and cost reduction per controller (PNG).
+
+    The ΔC_m reductions are left out: the uncontrolled quarter-chord moment of a thin airfoil is
+    small (zero in quasi-steady flow), so their ratios are ill-conditioned.
+
+    Parameters
+    ----------
+    results : sequence of BenchmarkResult
+        The rows.
+    path : str or Path
+        Output PNG.
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    summary = [s for s in summary_rows(results) if s["controller"] != REFERENCE]
+    keys = [
+        ("mean_peak_reduction_cl", "peak ΔC_l"),
+        ("mean_rms_reduction_cl", "RMS ΔC_l"),
+        ("mean_cost_reduction", "cost J"),
+    ]
+    fig = Figure(figsize=(max(5.0, 1.4 * len(summary) + 2.0), 4.0))
+    FigureCanvasAgg(fig)
+    ax = fig.subplots()
+    x = np.arange(len(summary))
+    width = 0.8 / len(keys)
+    for j, (key, label) in enumerate(keys):
+        values = [100.0 * float(s[key]) for s in summary]  # NaN draws no bar
+        ax.bar(x + (j - (len(keys) - 1) / 2) * width, values, width, label=label)
+    for i, s in enumerate(summary):
+        if not any(math.isfinite(float(s[key])) for key, _ in keys):
+            ax.text(i, 0.0, "n/a", ha="center", va="bottom", fontsize="small")
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_xticks(x, [str(s["controller"]) for s in summary])
+    ax.set_ylabel("mean reduction vs uncontrolled [%]")
+    ax.grid(axis="y", alpha=0.3)
+    ax.legend(fontsize="small")
+    fig.tight_layout()
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path, dpi=100)
+    return path
+
+
+def write_report(
+    results: Sequence[BenchmarkResult],
+    out_dir: str | Path,
+    plots: bool = True,
+    title: str = "Benchmark",
+) -> dict[str, Path]:
+    """Write ``results.csv``, ``summary.md`` and (optionally) the plots into a folder.
+
+    Parameters
+    ----------
+    results : sequence of BenchmarkResult
+        The rows of :func:`~gustenv.benchmark.runner.run_suite`.
+    out_dir : str or Path
+        Output folder (created).
+    plots : bool, optional
+        Also write ``lift_histories.png``, ``flap_histories.png`` and ``reductions.png``.
+    title : str, optional
+        Heading of ``summary.md``.
+
+    Returns
+    -------
+    dict of str to Path
+        ``"results"``, ``"summary"`` and, with plots, ``"lift"``, ``"flap"``, ``"reductions"``.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    paths = {"results": write_results_csv(results, out / "results.csv")}
+    summary = out / "summary.md"
+    summary.write_text(format_summary_markdown(results, title), encoding="utf-8")
+    paths["summary"] = summary
+    if plots:
+        paths["lift"] = plot_lift_histories(results, out / "lift_histories.png")
+        paths["flap"] = plot_flap_histories(results, out / "flap_histories.png")
+        paths["reductions"] = plot_reductions(results, out / "reductions.png")
+    return paths

@@ -1,0 +1,575 @@
+"""Run controllers through the cases of a suite and collect one result row per run.
+
+:func:`run_suite` flies every case first with the zero action (the uncontrolled reference, row
+:data:`REFERENCE` = "uncontrolled"), then with every controller, on the same env and gust, and
+computes the metrics of :mod:`gustenv.benchmark.metrics` with the reductions against the
+reference.
+
+A controller is anything with the Stable-Baselines3 signature ``predict(obs,
+deterministic=True) -> (action, state)`` and, optionally, ``reset()`` (called at every episode
+start; a trained SB3 model has none and is called as it is). ``obs`` is the env observation,
+float32 of shape ``(n_obs,)``; ``action`` must have shape ``(n_act,)`` (a batch of one,
+``(1, n_act)``, is accepted too) and be finite; values outside [-1, 1] are clipped by the env and
+counted. Instead of a controller a *factory* ``factory(config) -> controller`` may be given (any
+callable without ``predict``, e.g. ``functools.partial(make_controller, "pid")``); it is called
+once per case with the case's :class:`~gustenv.envs.GustEnvConfig`, so model-based controllers
+match each case's Mach number.
+
+A controller (or factory) that raises, returns NaN / inf, or an action of the wrong shape, fails
+that case: its row has ``failed=True``, NaN metrics and the error in ``message``, its history
+holds the steps done so far, and the suite goes on.
+
+:class:`PolicyController` and :func:`load_sb3_controller` adapt a saved SB3 model, with optional
+``VecNormalize`` observation statistics, to the same interface.
+"""
+
+from __future__ import annotations
+
+import inspect
+import math
+import pickle
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from gustenv.benchmark.metrics import (
+    EpisodeMetrics,
+    History,
+    Reductions,
+    episode_metrics,
+    reductions,
+)
+from gustenv.benchmark.suites import BenchmarkCase, make_suite
+
+__all__ = [
+    "REFERENCE",
+    "BenchmarkResult",
+    "run_suite",
+    "run_case",
+    "run_episode",
+    "ZeroActionController",
+    "PolicyController",
+    "load_sb3_controller",
+    "SB3_ALGORITHMS",
+]
+
+#: controller name of the uncontrolled reference rows (reserved)
+REFERENCE = "uncontrolled"
+#: SB3 algorithms that :func:`load_sb3_controller` can load (continuous actions)
+SB3_ALGORITHMS = ("ppo", "sac", "td3", "a2c", "ddpg")
+
+
+class ZeroActionController:
+    """The uncontrolled reference: always the zero action (surfaces held at 0).
+
+    Parameters
+    ----------
+    n_act : int
+        Number of surfaces (action entries) [-].
+    """
+
+    def __init__(self, n_act: int):
+        self._action = np.zeros(int(n_act), dtype=np.float32)
+
+    def reset(self) -> None:
+        """Nothing to reset."""
+
+    def predict(self, obs, deterministic: bool = True) -> tuple[np.ndarray, None]:
+        """The zero action, shape ``(n_act,)``."""
+        return self._action.copy(), None
+
+
+@dataclass
+class BenchmarkResult:
+    """One row of the benchmark: a controller on a case.
+
+    The metric fields are those of :class:`~gustenv.benchmark.metrics.EpisodeMetrics`; the
+    ``*_reduction_*`` fields are ``1 - controlled / uncontrolled`` (0 for the reference row, NaN
+    when undefined). Failed runs have NaN metrics.
+
+    Attributes
+    ----------
+    case : str
+        Case name.
+    family : str
+        Gust family of the case.
+    controller : str
+        Controller name (:data:`REFERENCE` for the uncontrolled run).
+    mach : float
+        Mach number [-].
+    gradient_m : float or None
+        1-cos gust gradient [m].
+    amplitude_mps : float or None
+        Gust amplitude (U_ds, sigma_w, step or vortex peak) [m/s].
+    duration_s : float
+        Episode length of the case [s].
+    peak_dcl, rms_dcl, peak_dcm, rms_dcm : float
+        Load deviations [-].
+    peak_reduction_cl, rms_reduction_cl, peak_reduction_cm, rms_reduction_cm : float
+        Reductions against the reference [-].
+    peak_flap_deg : float
+        Largest actuator deflection [deg].
+    peak_flap_rate_deg_s : float
+        Largest actuator rate [deg/s].
+    position_limit_hits, rate_limit_hits : int
+        Solver steps with a limit active [-].
+    limit_hit : bool
+        A position or rate limit was active.
+    clipped_actions : int
+        Actions outside [-1, 1] clipped by the env [-].
+    cost : float
+        Quadratic cost J [-].
+    cost_reduction : float
+        ``1 - J / J_uncontrolled`` [-].
+    steps : int
+        Control steps flown [-].
+    failed : bool
+        The controller failed on this case.
+    message : str
+        Error of a failed run ("" otherwise).
+    history : History or None
+        Time histories (partial for a failed run; None if it failed before the first step).
+    """
+
+    case: str
+    family: str
+    controller: str
+    mach: float
+    gradient_m: float | None
+    amplitude_mps: float | None
+    duration_s: float
+    peak_dcl: float = math.nan
+    rms_dcl: float = math.nan
+    peak_dcm: float = math.nan
+    rms_dcm: float = math.nan
+    peak_reduction_cl: float = math.nan
+    rms_reduction_cl: float = math.nan
+    peak_reduction_cm: float = math.nan
+    rms_reduction_cm: float = math.nan
+    peak_flap_deg: float = math.nan
+    peak_flap_rate_deg_s: float = math.nan
+    position_limit_hits: int = 0
+    rate_limit_hits: int = 0
+    limit_hit: bool = False
+    clipped_actions: int = 0
+    cost: float = math.nan
+    cost_reduction: float = math.nan
+    steps: int = 0
+    failed: bool = False
+    message: str = ""
+    history: History | None = field(default=None, repr=False)
+
+    @property
+    def is_reference(self) -> bool:
+        """This is the uncontrolled reference row."""
+        return self.controller == REFERENCE
+
+
+# ---------------------------------------------------------------------- one episode
+class _ControllerError(Exception):
+    """A controller broke the interface (raised, NaN, wrong shape)."""
+
+
+class _Recorder:
+    def __init__(self, surfaces: tuple[str, ...]):
+        self.surfaces = surfaces
+        self.rows: list[tuple[float, float, float, float, float]] = []
+        self.actions: list[np.ndarray] = []
+        self.positions: list[np.ndarray] = []
+        self.rates: list[np.ndarray] = []
+        self.terms: dict[str, list[float]] = {}
+        self.last_info: dict[str, Any] = {}
+
+    def add(self, action: np.ndarray, info: dict[str, Any]) -> None:
+        self.rows.append(
+            (info["time_s"], info["cl"], info["cm"], info["ch"], info["gust_le_mps"])
+        )
+        self.actions.append(np.asarray(action, dtype=np.float64))
+        self.positions.append(np.asarray(info["actuator_position"], dtype=np.float64))
+        self.rates.append(np.asarray(info["actuator_rate"], dtype=np.float64))
+        for name, value in info.get("reward_terms", {}).items():
+            self.terms.setdefault(name, []).append(float(value))
+        self.last_info = info
+
+    def history(self) -> History:
+        n_act = len(self.surfaces)
+        data = np.asarray(self.rows, dtype=np.float64).reshape(-1, 5).T
+
+        def stack(items: list[np.ndarray]) -> np.ndarray:
+            if not items:
+                return np.zeros((n_act, 0))
+            return np.stack(items, axis=1)
+
+        info = self.last_info
+        return History(
+            t=data[0],
+            cl=data[1],
+            cm=data[2],
+            ch=data[3],
+            gust_le=data[4],
+            actions=stack(self.actions),
+            positions=stack(self.positions),
+            rates=stack(self.rates),
+            reward_terms={k: np.asarray(v) for k, v in self.terms.items()},
+            position_limit_hits=int(info.get("position_limit_hits", 0)),
+            rate_limit_hits=int(info.get("rate_limit_hits", 0)),
+            clipped_actions=int(info.get("clipped_actions", 0)),
+            surfaces=self.surfaces,
+        )
+
+
+def _describe(exc: BaseException) -> str:
+    text = str(exc).strip()
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+def _checked_action(output: Any, n_act: int) -> np.ndarray:
+    """The action of a ``predict`` output, or :class:`_ControllerError`."""
+    if not (isinstance(output, tuple) and len(output) == 2):
+        raise _ControllerError(
+            f"predict must return (action, state), got {type(output).__name__}"
+        )
+    try:
+        action = np.asarray(output[0], dtype=np.float64)
+    except (TypeError, ValueError) as exc:
+        raise _ControllerError(f"action is not numeric: {_describe(exc)}") from None
+    if action.shape not in ((n_act,), (1, n_act)):
+        raise _ControllerError(f"action must have shape ({n_act},), got {action.shape}")
+    action = action.reshape(n_act)
+    if not np.all(np.isfinite(action)):
+        raise _ControllerError(f"action must be finite, got {action.tolist()}")
+    return action
+
+
+def run_episode(env, controller, case: BenchmarkCase) -> tuple[History, str | None]:
+    """Fly one episode of ``case`` on ``env`` with ``controller``.
+
+    Parameters
+    ----------
+    env : gymnasium.Env
+        A :class:`~gustenv.envs.GustAlleviationEnv` (possibly wrapped) of ``case.config``.
+    controller : object
+        ``predict(obs, deterministic=True) -> (action, state)``, optional ``reset()``.
+    case : BenchmarkCase
+        Supplies the gust and the reset seed.
+
+    Returns
+    -------
+    history : History
+        The steps flown (all of them unless the run failed).
+    error : str or None
+        None for a complete episode, else what went wrong.
+    """
+    surfaces = tuple(env.unwrapped.surfaces)
+    n_act = len(surfaces)
+    recorder = _Recorder(surfaces)
+    try:
+        reset = getattr(controller, "reset", None)
+        if callable(reset):
+            reset()
+    except Exception as exc:
+        return recorder.history(), f"controller reset() raised {_describe(exc)}"
+    obs, _ = env.reset(seed=case.env_seed, options={"gust": case.gust})
+    while True:
+        try:
+            output = controller.predict(obs, deterministic=True)
+        except Exception as exc:
+            return recorder.history(), f"controller predict() raised {_describe(exc)}"
+        try:
+            action = _checked_action(output, n_act)
+        except _ControllerError as exc:
+            return recorder.history(), f"bad action at step {len(recorder.rows)}: {exc}"
+        try:
+            obs, _, terminated, truncated, info = env.step(action)
+        except Exception as exc:
+            return recorder.history(), f"env step {len(recorder.rows)} raised {_describe(exc)}"
+        recorder.add(action, info)
+        if terminated or truncated:
+            return recorder.history(), None
+
+
+# ---------------------------------------------------------------------- rows
+def _row(
+    case: BenchmarkCase,
+    name: str,
+    history: History | None,
+    error: str | None,
+    reference: EpisodeMetrics | None,
+) -> tuple[BenchmarkResult, EpisodeMetrics | None]:
+    row = BenchmarkResult(
+        case=case.name,
+        family=case.family,
+        controller=name,
+        mach=case.mach,
+        gradient_m=case.gradient,
+        amplitude_mps=case.amplitude,
+        duration_s=case.duration,
+        history=history,
+    )
+    if history is not None:
+        row.steps = history.steps
+        row.position_limit_hits = history.position_limit_hits
+        row.rate_limit_hits = history.rate_limit_hits
+        row.limit_hit = row.position_limit_hits > 0 or row.rate_limit_hits > 0
+        row.clipped_actions = history.clipped_actions
+    if error is not None:
+        row.failed = True
+        row.message = error
+        return row, None
+    metrics = episode_metrics(history)
+    red: Reductions = reductions(metrics, reference)
+    for key in (
+        "peak_dcl",
+        "rms_dcl",
+        "peak_dcm",
+        "rms_dcm",
+        "peak_flap_deg",
+        "peak_flap_rate_deg_s",
+        "limit_hit",
+        "cost",
+    ):
+        setattr(row, key, getattr(metrics, key))
+    row.peak_reduction_cl = red.peak_cl
+    row.rms_reduction_cl = red.rms_cl
+    row.peak_reduction_cm = red.peak_cm
+    row.rms_reduction_cm = red.rms_cm
+    row.cost_reduction = red.cost
+    return row, metrics
+
+
+def _is_factory(value: Any) -> bool:
+    if inspect.isclass(value):
+        return True
+    return not callable(getattr(value, "predict", None)) and callable(value)
+
+
+def run_case(
+    case: BenchmarkCase, controllers: Mapping[str, Any]
+) -> list[BenchmarkResult]:
+    """Run the reference and every controller on one case.
+
+    Parameters
+    ----------
+    case : BenchmarkCase
+        The case.
+    controllers : mapping of str to controller or factory
+        See :func:`run_suite`.
+
+    Returns
+    -------
+    list of BenchmarkResult
+        The reference row first, then one row per controller in the mapping's order.
+    """
+    import gymnasium as gym
+
+    import gustenv  # noqa: F401  (registers the env id)
+
+    env = gym.make(gustenv.ENV_ID, config=case.config, disable_env_checker=True)
+    try:
+        n_act = len(env.unwrapped.surfaces)
+        history, error = run_episode(env, ZeroActionController(n_act), case)
+        ref_row, reference = _row(case, REFERENCE, history, error, None)
+        if reference is not None:
+            # the reference against itself: exactly 0 by definition
+            ref_row.peak_reduction_cl = ref_row.rms_reduction_cl = 0.0
+            ref_row.peak_reduction_cm = ref_row.rms_reduction_cm = 0.0
+            ref_row.cost_reduction = 0.0
+        rows = [ref_row]
+        for name, entry in controllers.items():
+            controller = entry
+            if _is_factory(entry):
+                try:
+                    controller = entry(case.config)
+                except Exception as exc:
+                    rows.append(
+                        _row(case, name, None, f"factory raised {_describe(exc)}", None)[0]
+                    )
+                    continue
+            if not callable(getattr(controller, "predict", None)):
+                message = f"not a controller (no predict method): {type(controller).__name__}"
+                rows.append(_row(case, name, None, message, None)[0])
+                continue
+            history, error = run_episode(env, controller, case)
+            rows.append(_row(case, name, history, error, reference)[0])
+    finally:
+        env.close()
+    return rows
+
+
+def run_suite(
+    suite: str | Sequence[BenchmarkCase],
+    controllers: Mapping[str, Any],
+    progress: bool = True,
+    fidelity: str | None = None,
+    config_overrides: Mapping[str, Any] | None = None,
+) -> list[BenchmarkResult]:
+    """Run controllers through a benchmark suite.
+
+    Parameters
+    ----------
+    suite : str or sequence of BenchmarkCase
+        A name of :data:`~gustenv.benchmark.suites.SUITES` or the cases themselves.
+    controllers : mapping of str to controller or factory
+        Name -> controller (``predict(obs, deterministic=True) -> (action, state)``, optional
+        ``reset()``; the same object for every case) or factory ``factory(config) ->
+        controller`` (called per case). The name :data:`REFERENCE` is reserved.
+    progress : bool, optional
+        Show a tqdm progress bar over the cases.
+    fidelity : {"rom", "full"} or None, optional
+        Replace the aerodynamic model of every case; None keeps the cases'.
+    config_overrides : mapping or None, optional
+        GustEnvConfig fields for a named suite (see
+        :func:`~gustenv.benchmark.suites.make_suite`); not allowed with explicit cases.
+
+    Returns
+    -------
+    list of BenchmarkResult
+        Per case: the reference row, then one row per controller.
+
+    Raises
+    ------
+    ValueError
+        For an unknown suite, a reserved or empty controller name, or bad overrides.
+    """
+    if isinstance(suite, str):
+        suite_name = suite
+        cases = make_suite(suite, config_overrides)
+    else:
+        if config_overrides:
+            raise ValueError("config_overrides apply to a named suite, not to explicit cases")
+        suite_name = "cases"
+        cases = list(suite)
+    if fidelity is not None:
+        cases = [replace(c, config=replace(c.config, fidelity=fidelity)) for c in cases]
+    controllers = dict(controllers)
+    for name in controllers:
+        if not isinstance(name, str) or not name:
+            raise ValueError(f"controller names must be non-empty strings, got {name!r}")
+        if name == REFERENCE:
+            raise ValueError(f"the controller name {REFERENCE!r} is reserved for the reference")
+    names = [c.name for c in cases]
+    if len(set(names)) != len(names):
+        raise ValueError("case names must be unique within a suite")
+
+    from tqdm.auto import tqdm
+
+    results: list[BenchmarkResult] = []
+    bar: Iterable[BenchmarkCase] = tqdm(
+        cases, desc=f"benchmark {suite_name}", unit="case", disable=not progress
+    )
+    for case in bar:
+        if progress:
+            bar.set_postfix_str(case.name)  # type: ignore[attr-defined]
+        results.extend(run_case(case, controllers))
+    return results
+
+
+# ---------------------------------------------------------------------- SB3 policies
+class PolicyController:
+    """A trained policy (anything with SB3's ``predict``) as a benchmark controller.
+
+    Parameters
+    ----------
+    policy : object
+        ``policy.predict(obs, deterministic=True) -> (action, state)``, e.g. a
+        ``stable_baselines3`` model.
+    obs_normalizer : object or None, optional
+        Observation normalisation with ``normalize_obs(obs)`` (an SB3 ``VecNormalize`` loaded
+        with ``training=False``), applied before ``predict``.
+    """
+
+    def __init__(self, policy: Any, obs_normalizer: Any = None):
+        if not callable(getattr(policy, "predict", None)):
+            raise TypeError(f"policy must have a predict method, got {type(policy).__name__}")
+        self.policy = policy
+        self.obs_normalizer = obs_normalizer
+
+    def reset(self) -> None:
+        """Feed-forward policies keep no state between episodes."""
+
+    def predict(self, obs, deterministic: bool = True) -> tuple[np.ndarray, Any]:
+        """Action of the policy for one (normalised) observation.
+
+        Parameters
+        ----------
+        obs : numpy.ndarray
+            Env observation, shape ``(n_obs,)``.
+        deterministic : bool, optional
+            Passed to the policy.
+
+        Returns
+        -------
+        action : numpy.ndarray
+            Shape ``(n_act,)``.
+        state : object
+            The policy's state output.
+        """
+        x = np.asarray(obs, dtype=np.float32)
+        if self.obs_normalizer is not None:
+            x = np.asarray(self.obs_normalizer.normalize_obs(x), dtype=np.float32)
+        action, state = self.policy.predict(x, deterministic=deterministic)
+        return np.asarray(action), state
+
+
+def load_sb3_controller(
+    path: str | Path, vecnormalize: str | Path | None = None, algo: str = "ppo"
+) -> PolicyController:
+    """Load a saved Stable-Baselines3 model (and ``VecNormalize`` statistics) as a controller.
+
+    Parameters
+    ----------
+    path : str or Path
+        The model zip written by ``model.save``.
+    vecnormalize : str or Path or None, optional
+        A ``VecNormalize`` pickle written by ``vec_normalize.save``; its observation statistics
+        normalise the observations (``training=False``: they are not updated).
+    algo : {"ppo", "sac", "td3", "a2c", "ddpg"}, optional
+        Algorithm the model was trained with.
+
+    Returns
+    -------
+    PolicyController
+        The policy, on the CPU.
+
+    Raises
+    ------
+    ImportError
+        If stable-baselines3 is not installed.
+    FileNotFoundError
+        If a file does not exist.
+    ValueError
+        For an unknown ``algo``.
+    """
+    algo = algo.lower()
+    if algo not in SB3_ALGORITHMS:
+        raise ValueError(f"algo must be one of {SB3_ALGORITHMS}, got {algo!r}")
+    try:
+        import stable_baselines3
+        from stable_baselines3.common.vec_env import VecNormalize
+    except ImportError as exc:
+        raise ImportError(
+            "loading a trained model needs stable-baselines3 (and torch): "
+            "pip install stable-baselines3"
+        ) from exc
+    path = Path(path)
+    if not path.is_file():
+        raise FileNotFoundError(f"model file not found: {path}")
+    model = getattr(stable_baselines3, algo.upper()).load(str(path), device="cpu")
+    normalizer = None
+    if vecnormalize is not None:
+        vn_path = Path(vecnormalize)
+        if not vn_path.is_file():
+            raise FileNotFoundError(f"VecNormalize file not found: {vn_path}")
+        # VecNormalize.load needs a VecEnv only to wrap it; normalize_obs uses the statistics
+        with vn_path.open("rb") as handle:
+            normalizer = pickle.load(handle)
+        if not isinstance(normalizer, VecNormalize):
+            raise ValueError(
+                f"{vn_path} does not hold a VecNormalize object (got {type(normalizer).__name__})"
+            )
+        normalizer.training = False
+        normalizer.norm_reward = False
+    return PolicyController(model, normalizer)

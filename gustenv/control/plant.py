@@ -1,0 +1,120 @@
+"""The linear plant the model-based controllers are designed on: the env's reduced-order
+model with its linear actuator lag, the observation layout, and a batched closed-loop
+simulator on the ROM used for tuning.
+
+Sample ``k`` (control period ``T``): the observation holds ``c_l``, ``c_m``, the actuator
+positions ``p_k`` and mean rates ``(p_k - p_{k-1})/T``, and the gust ``w/U`` at the
+preview sensors. A command ``c_k`` moves the actuator, without saturation, as
+``p_{k+1} = a p_k + (1 - a) c_k`` with ``a = exp(-T/tau)`` (exact for the first-order lag).
+The ROM is ``x_{k+1} = A x_k + B u_k``, ``y_k = C x_k + D u_k`` with
+``u_k = [p_k, rate_k c/U, w_k]`` on its channels (see :mod:`gustenv.envs.rom_core`).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = ["Plant", "ObservationLayout"]
+
+
+@dataclass(frozen=True)
+class ObservationLayout:
+    """Where things are in the env observation, and their scales.
+
+    Attributes
+    ----------
+    n_act : int
+        Number of actuators.
+    preview_offsets : numpy.ndarray
+        Preview sensor positions ahead of the leading edge in samples, ``(P,)``.
+    cl_scale, cm_scale, upwash_scale : float
+        Observation scales (observed = value / scale).
+    """
+
+    n_act: int
+    preview_offsets: np.ndarray
+    cl_scale: float
+    cm_scale: float
+    upwash_scale: float
+
+    def cl(self, obs: np.ndarray) -> np.ndarray:
+        """Lift coefficient, ``(N,)``."""
+        return obs[:, 0] * self.cl_scale
+
+    def cm(self, obs: np.ndarray) -> np.ndarray:
+        """Quarter-chord moment coefficient, ``(N,)``."""
+        return obs[:, 1] * self.cm_scale
+
+    def positions(self, obs: np.ndarray) -> np.ndarray:
+        """Actuator positions as fractions of their limits, ``(N, n_act)``."""
+        return obs[:, 2 : 2 + self.n_act]
+
+    def rates(self, obs: np.ndarray) -> np.ndarray:
+        """Actuator rates as fractions of their rate limits, ``(N, n_act)``."""
+        return obs[:, 2 + self.n_act : 2 + 2 * self.n_act]
+
+    def preview(self, obs: np.ndarray) -> np.ndarray:
+        """Gust ``w/U`` at the preview sensors, ``(N, P)``."""
+        start = 2 + 2 * self.n_act
+        return obs[:, start : start + self.preview_offsets.size] * self.upwash_scale
+
+
+class Plant:
+    """The env's linear model for controller design.
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        The env configuration.
+    model : gustenv.rom.ReducedOrderModel, optional
+        Its reduced-order model (default: from the cache, identified if needed).
+    """
+
+    def __init__(self, config, model=None):
+        from gustenv.envs.gust_alleviation import CL_SCALE, CM_SCALE, UPWASH_SCALE
+        from gustenv.envs.rom_core import CHANNELS, rom_spec
+        from gustenv.rom import INPUTS, load
+
+        self.config = config
+        self.model = model if model is not None else load(rom_spec(config))
+        a, b, c, d = self.model.matrices
+        self.A, self.C = a, c[:2]
+        self.surfaces = config.surfaces
+        self.n_act = len(self.surfaces)
+        pos = [INPUTS.index(CHANNELS[s][0]) for s in self.surfaces]
+        rate = [INPUTS.index(CHANNELS[s][1]) for s in self.surfaces]
+        g = INPUTS.index("gust")
+        flight = config.flight
+        self.T = config.control_dt
+        self.spc = flight.seconds_per_chord
+        k = self.spc / self.T  # rate per chord = (p_k - p_{k-1}) * c/(U T)
+        self.B_pos, self.B_rate, self.B_gust = b[:, pos], b[:, rate] * k, b[:, g]
+        self.D_pos, self.D_rate, self.D_gust = d[:2, pos], d[:2, rate] * k, d[:2, g]
+        deg = math.radians
+        pitch = [s == "pitch" for s in self.surfaces]
+        self.limits = np.array(
+            [deg(config.pitch_limit_deg if p else config.flap_limit_deg) for p in pitch]
+        )
+        self.rate_limits = np.array(
+            [deg(config.pitch_rate_limit_deg if p else config.flap_rate_limit_deg) for p in pitch]
+        )
+        taus = np.array(
+            [config.pitch_time_constant if p else config.flap_time_constant for p in pitch]
+        )
+        self.lag = np.where(taus > 0, np.exp(-self.T / np.where(taus > 0, taus, 1.0)), 0.0)
+        chords_per_sample = self.T / self.spc
+        self.layout = ObservationLayout(
+            n_act=self.n_act,
+            preview_offsets=np.asarray(config.preview_distances, float) / chords_per_sample,
+            cl_scale=CL_SCALE,
+            cm_scale=CM_SCALE,
+            upwash_scale=UPWASH_SCALE,
+        )
+
+    @property
+    def nx(self) -> int:
+        """ROM states."""
+        return self.A.shape[0]

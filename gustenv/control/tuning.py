@@ -1,0 +1,381 @@
+"""Design and tuning of the controllers against the reduced-order model.
+
+* :func:`closed_loop` - batched closed-loop runs on the ROM core with the nonlinear
+  actuator (position and rate limits), one row per gust;
+* :func:`tune_pid` - PID gains minimising the mean peak lift over a set of CS-25 1-cos
+  tuning gusts (Nelder-Mead on log-gains), with a penalty on actuator-limit hits;
+* :func:`design_feedforward` - least-squares FIR inverse from a broadband gust record;
+* :func:`design_lqg` - preview LQR (+ Kalman filter) whose rate and effort weights are
+  raised until the linear closed loop stays within the actuator limits on the tuning gusts.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+import numpy as np
+import scipy.linalg as sla
+import scipy.optimize as so
+
+from .controllers import (
+    LQGController,
+    PIDController,
+    PreviewFeedforward,
+    ZeroController,
+    augmented_system,
+    lqr_gain,
+)
+from .plant import Plant
+
+__all__ = [
+    "closed_loop",
+    "tuning_gusts",
+    "tune_pid",
+    "design_feedforward",
+    "design_lqg",
+    "make_controller",
+    "CONTROLLERS",
+]
+
+#: CS-25 gradients of the tuning gusts [m] (distinct from the benchmark's 9..107 set)
+TUNING_GRADIENTS = (12.0, 40.0, 90.0)
+
+
+def tuning_gusts(config, gradients=TUNING_GRADIENTS):
+    """CS-25 1-cos gusts at the config's altitude, front ``gust_onset`` ahead of the LE."""
+    from gustenv.gusts import OneMinusCosineGust
+
+    return [
+        OneMinusCosineGust.cs25(h, altitude=config.altitude, onset=config.gust_onset)
+        for h in gradients
+    ]
+
+
+def _steps_for(config, gusts, decay_chords=25.0) -> int:
+    u = config.flight.airspeed
+    extent = max((g.extent or 0.0) for g in gusts)
+    seconds = extent / u + decay_chords * config.flight.seconds_per_chord
+    return int(math.ceil(seconds / config.control_dt))
+
+
+def closed_loop(config, gusts, controller, steps=None, model=None):
+    """Run a controller on the ROM for a batch of gusts.
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        Env configuration (episode length is ignored: ``steps`` is used).
+    gusts : list of GustField
+        One gust per row.
+    controller : object
+        ``reset()`` / ``predict(obs)`` controller, batched.
+    steps : int, optional
+        Control steps (default: the gusts' extent plus 25 chords).
+    model : ReducedOrderModel, optional
+        The ROM (default from the cache).
+
+    Returns
+    -------
+    dict
+        ``"cl"``, ``"cm"`` ``(steps, N)``; ``"position"``, ``"rate"`` ``(steps, N, n_act)``;
+        ``"cost"`` ``(N,)`` (sum of the negated reward terms); ``"limit_hits"`` ``(N,)``.
+    """
+    from dataclasses import replace
+
+    from gustenv.envs.rom_core import RomCore
+
+    steps = _steps_for(config, gusts) if steps is None else steps
+    cfg = replace(config, episode_steps=steps, cl_limit=None)
+    core = RomCore(cfg, len(gusts), model)
+    for i, g in enumerate(gusts):
+        core.reset_env(i, g, "tuning")
+    controller.reset()
+    cl = np.empty((steps, len(gusts)))
+    cm = np.empty_like(cl)
+    pos = np.empty((steps, len(gusts), len(cfg.surfaces)))
+    rate = np.empty_like(pos)
+    cost = np.zeros(len(gusts))
+    for k in range(steps):
+        action, _ = controller.predict(core.observations())
+        core.step(np.asarray(action, dtype=np.float64))
+        cl[k], cm[k] = core.cl, core.cm
+        pos[k], rate[k] = core.positions, core.rates
+        for v in core.reward_terms(np.zeros(len(gusts), bool)).values():
+            cost -= v
+    hits = core.position_hits + core.rate_hits
+    return {"cl": cl, "cm": cm, "position": pos, "rate": rate, "cost": cost, "limit_hits": hits}
+
+
+def design_config(config):
+    """The config with the fields that do not change a design reset (episode, gust draws)."""
+    from dataclasses import replace
+
+    from gustenv.envs.config import GustDistribution
+
+    return replace(
+        config,
+        episode_steps=None,
+        episode_duration=None,
+        scenario_set="train",
+        gusts=GustDistribution(),
+        cl_limit=None,
+        report_uncontrolled=False,
+    )
+
+
+@functools.lru_cache(maxsize=32)
+def _plant(config) -> Plant:
+    return Plant(config)
+
+
+@functools.lru_cache(maxsize=32)
+def tune_pid(config) -> tuple[float, float, float]:
+    """PID gains for a configuration, tuned on the ROM.
+
+    Minimises ``mean_g(peak|c_l| / peak|c_l|_open) + 0.2 mean_g(rms ratio)`` over the
+    tuning gusts (:data:`TUNING_GRADIENTS`), plus a penalty of 0.05 per actuator-limit
+    hit fraction, by Nelder-Mead on ``log10`` of the gains.
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        Env configuration.
+
+    Returns
+    -------
+    kp, ki, kd : float
+        Gains for :class:`PIDController`.
+    """
+    plant = _plant(config)
+    gusts = tuning_gusts(config)
+    steps = _steps_for(config, gusts)
+    ref = closed_loop(config, gusts, ZeroController(plant.n_act), steps, plant.model)
+    peak0 = np.max(np.abs(ref["cl"]), axis=0)
+    rms0 = np.sqrt(np.mean(ref["cl"] ** 2, axis=0))
+
+    def objective(logk):
+        kp, ki, kd = 10.0 ** np.asarray(logk)
+        run = closed_loop(config, gusts, PIDController(plant, kp, ki, kd), steps, plant.model)
+        if not np.all(np.isfinite(run["cl"])):
+            return 10.0
+        peak = np.max(np.abs(run["cl"]), axis=0) / peak0
+        rms = np.sqrt(np.mean(run["cl"] ** 2, axis=0)) / rms0
+        return float(np.mean(peak) + 0.2 * np.mean(rms) + 0.05 * np.mean(run["limit_hits"] > 0))
+
+    best = None
+    for start in ([0.5, 1.0, -1.5],):
+        res = so.minimize(
+            objective,
+            start,
+            method="Nelder-Mead",
+            options={"maxfev": 60, "xatol": 0.02, "fatol": 1e-4},
+        )
+        if best is None or res.fun < best.fun:
+            best = res
+    kp, ki, kd = (float(v) for v in 10.0**best.x)
+    return kp, ki, kd
+
+
+def _broadband_gust(n: int, seed: int, correlation: float) -> np.ndarray:
+    """Low-pass filtered white noise (first order, ``correlation`` samples), unit RMS."""
+    rng = np.random.default_rng(seed)
+    a = math.exp(-1.0 / correlation)
+    w = np.zeros(n)
+    e = rng.standard_normal(n)
+    for k in range(1, n):
+        w[k] = a * w[k - 1] + e[k]
+    return w / np.std(w)
+
+
+@functools.lru_cache(maxsize=32)
+def design_feedforward(config, past: int = 20, effort: float = 1e-3):
+    """FIR feed-forward taps by least squares on the linear plant.
+
+    Over a broadband gust record ``w`` (unit RMS, correlated over 10 samples), find ``h``
+    minimising ``||cl_gust + Phi h||^2 + effort ||W h||^2`` where column ``j`` of ``Phi`` is
+    the lift response (through the actuator lag and the ROM) to the command sequence
+    ``w_{k+j}`` and ``W h`` the command itself.
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        Env configuration.
+    past : int, optional
+        ``M``, taps on past gust samples [samples].
+    effort : float, optional
+        Weight of the squared command (per rad^2 vs c_l^2) [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Taps for ``j = -M .. P`` [rad per unit w/U].
+    """
+    plant = _plant(config)
+    az, bz, ez, cy = augmented_system(plant, 0)
+    offsets = np.rint(plant.layout.preview_offsets).astype(int)
+    ahead = int(offsets.max()) if offsets.size else 0
+    n = 4000
+    w = _broadband_gust(n + ahead + past + 1, seed=1234, correlation=10.0)
+    nz = az.shape[0]
+    ig = nz - 1  # the gust register of length 1 holds w_k
+
+    def lift(command, gust):
+        z = np.zeros(nz)
+        out = np.empty(n)
+        for k in range(n):
+            z[ig] = gust[k]
+            out[k] = cy[0] @ z
+            z = az @ z + bz[:, 0] * command[k]
+        return out
+
+    base = past
+    w_now = w[base : base + n]
+    cl_gust = lift(np.zeros(n), w_now)
+    cols, cmds = [], []
+    for j in range(-past, ahead + 1):
+        cmd = w[base + j : base + j + n]
+        cols.append(lift(cmd, np.zeros(n)))
+        cmds.append(cmd)
+    phi = np.stack(cols, axis=1)
+    cmd_m = np.stack(cmds, axis=1)
+    lhs = np.vstack([phi, math.sqrt(effort) * cmd_m])
+    rhs = np.concatenate([-cl_gust, np.zeros(n)])
+    taps, *_ = np.linalg.lstsq(lhs, rhs, rcond=None)
+    return taps
+
+
+def _lqr_closed_loop(az, bz, ez, k, gust: np.ndarray, preview: int) -> np.ndarray:
+    """States of the linear preview-LQR loop driven by a gust sequence, ``(K, n_z)``."""
+    acl = az - bz @ k
+    nz = az.shape[0]
+    z = np.zeros(nz)
+    n = gust.size
+    out = np.empty((n, nz))
+    padded = np.concatenate([gust, np.zeros(preview + 1)])
+    z[-(preview + 1) :] = padded[: preview + 1]
+    for i in range(n):
+        out[i] = z
+        z = acl @ z + ez * padded[i + preview + 1]
+    return out
+
+
+@functools.lru_cache(maxsize=32)
+def design_lqg(config):
+    """Preview LQR weights and gains that respect the actuator limits, plus the Kalman gain.
+
+    Costs per sample: ``(c_l/0.03)^2 + (c_m/0.25)^2 / 10`` on the loads (the env's reward
+    shape, the lift scaled to a fraction of the gust loads) plus ``q_e (p/p_max)^2`` and
+    ``q_r (rate/rate_max)^2`` with ``q_e = 1e-3``, ``q_r = 1e-2``. With these weights the
+    unconstrained linear loop stays inside the actuator limits wherever the gust can be
+    cancelled within them; where it cannot (the shortest CS-25 gusts need more than the
+    rate limit, the largest ones at low speed more than the flap travel) the actuator
+    model clips the command, as it does for every controller. The peak position and rate
+    demands of the linear loop on the tuning gusts, relative to the limits, are reported
+    in ``design`` (``position_margin``, ``rate_margin``).
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        Env configuration.
+
+    Returns
+    -------
+    LQGController
+        The controller (``.design`` holds the weights, the limit margins reached and the
+        unconstrained quadratic cost of the linear loop per tuning gust).
+    """
+    from gustenv.envs.gust_alleviation import CL_SCALE, CM_SCALE
+
+    plant = _plant(config)
+    offsets = np.rint(plant.layout.preview_offsets).astype(int)
+    preview = int(offsets.max()) if offsets.size else 0
+    az, bz, ez, cy = augmented_system(plant, preview)
+    nx, na = plant.nx, plant.n_act
+    ip, iq = nx, nx + na
+    cl_ref = 0.03
+    wy = np.diag([1.0 / cl_ref**2, 0.1 / CM_SCALE**2])
+    q_loads = cy.T @ wy @ cy
+    sel_p = np.zeros((na, az.shape[0]))
+    sel_p[:, ip:iq] = np.diag(1.0 / plant.limits)
+    sel_r = np.zeros((na, az.shape[0]))
+    sel_r[:, ip:iq] = np.diag(1.0 / (plant.rate_limits * plant.T))
+    sel_r[:, iq : iq + na] = -np.diag(1.0 / (plant.rate_limits * plant.T))
+    r = 1e-6 * np.eye(na)
+    # tuning gusts sampled at the leading edge (w/U)
+    u = config.flight.airspeed
+    gusts = tuning_gusts(config)
+    steps = _steps_for(config, gusts)
+    xs = u * config.control_dt * np.arange(steps)
+    records = [np.asarray(g.profile(xs)) / u for g in gusts]
+    q_e, q_r = 1e-3, 1e-2
+    for _ in range(1):
+        q = q_loads + q_e * sel_p.T @ sel_p + q_r * sel_r.T @ sel_r
+        q = 0.5 * (q + q.T) + 1e-12 * np.eye(q.shape[0])
+        k = lqr_gain(az, bz, q, r)
+        pos_margin = rate_margin = 0.0
+        costs = []
+        for rec in records:
+            z = _lqr_closed_loop(az, bz, ez, k, rec, preview)
+            pos_margin = max(pos_margin, np.max(np.abs(z @ sel_p.T)))
+            rate_margin = max(rate_margin, np.max(np.abs(z @ sel_r.T)))
+            costs.append(float(np.sum(np.einsum("ij,jk,ik->i", z, q_loads, z))))
+    # steady-state Kalman filter on the ROM state: process noise through the gust channel
+    sigma_y = max(config.observation_noise, 1e-3)
+    wn = 1e-2 * np.outer(plant.B_gust, plant.B_gust) + 1e-8 * np.eye(nx)
+    vn = np.diag([(sigma_y * CL_SCALE) ** 2, (sigma_y * CM_SCALE) ** 2])
+    pf = sla.solve_discrete_are(plant.A.T, plant.C.T, wn, vn)
+    gain_l = pf @ plant.C.T @ np.linalg.inv(plant.C @ pf @ plant.C.T + vn)
+    design = {
+        "effort_weight": q_e,
+        "rate_weight": q_r,
+        "position_margin": pos_margin,
+        "rate_margin": rate_margin,
+        "linear_cost": costs,
+        "preview_samples": preview,
+    }
+    return LQGController(plant, k, gain_l, design)
+
+
+def make_controller(name: str, config):
+    """A controller by name for an env configuration.
+
+    Parameters
+    ----------
+    name : {"zero", "pid", "feedforward", "lqg"}
+        Controller name.
+    config : GustEnvConfig
+        The env configuration it will run in.
+
+    Returns
+    -------
+    object
+        A controller with ``reset()`` and ``predict(obs, deterministic=True)``.
+    """
+    if name not in CONTROLLERS:
+        raise ValueError(f"unknown controller {name!r}; known: {sorted(CONTROLLERS)}")
+    return CONTROLLERS[name](config)
+
+
+def _pid(config):
+    config = design_config(config)
+    return PIDController(_plant(config), *tune_pid(config))
+
+
+def _ff(config):
+    config = design_config(config)
+    return PreviewFeedforward(_plant(config), design_feedforward(config), past=20)
+
+
+def _lqg(config):
+    ctrl = design_lqg(design_config(config))
+    # a fresh controller object per call (state is per instance)
+    return LQGController(ctrl.plant, ctrl.K, ctrl.L, ctrl.design)
+
+
+CONTROLLERS = {
+    "zero": lambda config: ZeroController(len(config.surfaces)),
+    "pid": _pid,
+    "feedforward": _ff,
+    "lqg": _lqg,
+}

@@ -1,0 +1,246 @@
+"""Natively batched vector env: ``N`` airfoils on the reduced-order model in one numpy
+operation per step, in the layout of Gymnasium's ``CartPoleVectorEnv``.
+
+``gymnasium.make_vec("gustenv/GustAlleviation-v0", num_envs=N,
+vectorization_mode="vector_entry_point")`` builds it. Each sub-environment has its own
+random generator (seeded ``seed + i``, as :class:`gymnasium.vector.SyncVectorEnv` seeds
+its copies) and draws its own gust scenarios; with ``N = 1`` it reproduces
+:class:`~gustenv.envs.GustAlleviationEnv` (``fidelity="rom"``) bit for bit for the same
+seed. Autoreset is next-step (``metadata["autoreset_mode"]``): the step after an
+episode ends resets that sub-environment and returns its first observation with reward
+0. ``info`` is a dict of arrays (with Gymnasium's ``_key`` masks).
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from gymnasium.vector import AutoresetMode, VectorEnv
+from gymnasium.vector.utils import batch_space
+
+from gustenv.envs.config import GustEnvConfig
+from gustenv.envs.rom_core import RomCore
+from gustenv.envs.scenarios import draw_scenario, scenario_list
+from gustenv.gusts import GustField
+
+__all__ = ["GustAlleviationVectorEnv", "resolve_config"]
+
+
+def resolve_config(config: GustEnvConfig | None, overrides: dict) -> GustEnvConfig:
+    """A config from an optional base and keyword overrides (as the single env takes them)."""
+    if config is None:
+        config = GustEnvConfig()
+    elif not isinstance(config, GustEnvConfig):
+        raise TypeError(f"config must be a GustEnvConfig or None, got {type(config).__name__}")
+    if overrides:
+        unknown = sorted(set(overrides) - set(GustEnvConfig.field_names()))
+        if unknown:
+            raise TypeError(
+                f"unknown GustEnvConfig field(s) {unknown}; valid fields are "
+                f"{list(GustEnvConfig.field_names())}"
+            )
+        config = replace(config, **overrides)
+    return config
+
+
+class GustAlleviationVectorEnv(VectorEnv):
+    """``num_envs`` gust-load-alleviation airfoils stepped together on the ROM.
+
+    Parameters
+    ----------
+    num_envs : int, optional
+        Number of sub-environments, ``>= 1`` [-].
+    config : GustEnvConfig, optional
+        Shared configuration (``fidelity`` must be ``"rom"``); keyword overrides as for
+        :class:`~gustenv.envs.GustAlleviationEnv`.
+    render_mode : None, optional
+        Not supported (render a single env instead).
+
+    Notes
+    -----
+    Spaces, observations, rewards and ``info`` entries are those of the single env
+    (see :class:`~gustenv.envs.GustAlleviationEnv`), batched on the first axis.
+    """
+
+    metadata = {"autoreset_mode": AutoresetMode.NEXT_STEP, "render_modes": []}
+
+    def __init__(
+        self,
+        num_envs: int = 1,
+        config: GustEnvConfig | None = None,
+        render_mode: str | None = None,
+        **overrides: Any,
+    ):
+        if isinstance(num_envs, bool) or not isinstance(num_envs, (int, np.integer)):
+            raise TypeError(f"num_envs must be an integer, got {type(num_envs).__name__}")
+        if num_envs < 1:
+            raise ValueError(f"num_envs must be >= 1, got {num_envs}")
+        if render_mode is not None:
+            raise ValueError("the vector env does not render; use GustAlleviationEnv")
+        config = resolve_config(config, overrides)
+        if config.fidelity != "rom":
+            raise ValueError(
+                f"the native vector env runs the reduced-order model: fidelity must be 'rom', "
+                f"got {config.fidelity!r} (use gymnasium.make_vec with vectorization_mode='sync' "
+                "for the full solver)"
+            )
+        self.config = config
+        self.num_envs = int(num_envs)
+        self.render_mode = None
+        self.core = RomCore(config, self.num_envs)
+        n_act = len(config.surfaces)
+        high = self.core.obs_high.astype(np.float32)
+        self.single_observation_space = spaces.Box(-high, high, dtype=np.float32)
+        self.single_action_space = spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
+        self.observation_space = batch_space(self.single_observation_space, self.num_envs)
+        self.action_space = batch_space(self.single_action_space, self.num_envs)
+        self._rngs = [seeding.np_random(None)[0] for _ in range(self.num_envs)]
+        self._cursor = np.zeros(self.num_envs, dtype=np.int64)
+        self._autoreset = np.zeros(self.num_envs, dtype=bool)
+        self._started = False
+
+    # ------------------------------------------------------------------ helpers
+    def _new_episode(self, i: int, options: dict) -> None:
+        cfg = self.config
+        gust = options.get("gust")
+        if gust is not None:
+            if isinstance(gust, (list, tuple)):
+                gust = gust[i]
+            if not isinstance(gust, GustField):
+                raise ValueError(
+                    f"options['gust'] must be a GustField (or one per env), got "
+                    f"{type(gust).__name__}"
+                )
+            self.core.reset_env(i, gust, f"custom {type(gust).__name__}")
+            return
+        if cfg.scenario_set == "train":
+            if options.get("scenario_index") is not None:
+                raise ValueError(
+                    "options['scenario_index'] needs scenario_set 'validation' or 'test'"
+                )
+            scenario = draw_scenario(cfg, self._rngs[i])
+        else:
+            scenarios = scenario_list(cfg.scenario_set)
+            index = options.get("scenario_index")
+            if index is None:
+                index = int(self._cursor[i])
+            elif np.ndim(index):
+                index = int(np.asarray(index)[i])
+            if not 0 <= int(index) < len(scenarios):
+                raise ValueError(
+                    f"options['scenario_index'] must be in [0, {len(scenarios) - 1}], got {index}"
+                )
+            index = int(index)
+            self._cursor[i] = (index + 1) % len(scenarios)
+            scenario = scenarios[index]
+        self.core.reset_env(i, scenario.build(cfg), scenario.name)
+
+    def _infos(self, terms: dict[str, np.ndarray]) -> dict[str, Any]:
+        info: dict[str, Any] = {}
+        ones = np.ones(self.num_envs, dtype=bool)
+        for key, value in self.core.info_arrays().items():
+            info[key] = value
+            info["_" + key] = ones
+        info["reward_terms"] = {k: np.asarray(v, dtype=np.float64) for k, v in terms.items()}
+        info["reward_terms"].update({"_" + k: ones for k in terms})
+        info["_reward_terms"] = ones
+        info["scenario"] = np.array(self.core.scenario_names, dtype=object)
+        info["_scenario"] = ones
+        return info
+
+    # ------------------------------------------------------------------ gym API
+    def reset(
+        self, *, seed: int | list[int | None] | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[np.ndarray, dict[str, Any]]:
+        """Reset all (or, with ``options={"reset_mask": mask}``, some) sub-environments.
+
+        Parameters
+        ----------
+        seed : int or list of int, optional
+            ``seed + i`` seeds sub-environment ``i`` (or one seed per sub-environment).
+        options : dict, optional
+            ``"reset_mask"`` (bool array ``(N,)``), ``"gust"`` (a GustField, or one per
+            sub-environment), ``"scenario_index"`` (int or ``(N,)`` ints, fixed sets).
+
+        Returns
+        -------
+        observations : numpy.ndarray
+            ``(N, n_obs)`` float32.
+        infos : dict
+            Arrays ``(N,)`` as for :meth:`step`.
+        """
+        options = {} if options is None else dict(options)
+        unknown = sorted(set(options) - {"reset_mask", "gust", "scenario_index"})
+        if unknown:
+            raise ValueError(
+                f"unknown reset option(s) {unknown}; allowed: 'reset_mask', 'gust', "
+                "'scenario_index'"
+            )
+        mask = np.asarray(options.get("reset_mask", np.ones(self.num_envs, bool)), dtype=bool)
+        if mask.shape != (self.num_envs,):
+            raise ValueError(f"reset_mask must have shape ({self.num_envs},), got {mask.shape}")
+        if seed is not None:
+            seeds = (
+                [seed + i for i in range(self.num_envs)]
+                if isinstance(seed, (int, np.integer))
+                else list(seed)
+            )
+            if len(seeds) != self.num_envs:
+                raise ValueError(f"need {self.num_envs} seeds, got {len(seeds)}")
+            for i in np.flatnonzero(mask):
+                if seeds[i] is not None:
+                    self._rngs[i] = seeding.np_random(int(seeds[i]))[0]
+                    self._cursor[i] = 0
+        for i in np.flatnonzero(mask):
+            self._new_episode(int(i), options)
+        self._autoreset[mask] = False
+        self._started = True
+        zero = {k: np.zeros(self.num_envs) for k in ("cl", "cm", "effort", "rate", "termination")}
+        return self.core.observations(self._rngs), self._infos(zero)
+
+    def step(self, actions):
+        """Step every sub-environment (those that ended last step are reset instead).
+
+        Parameters
+        ----------
+        actions : array_like
+            ``(N, n_act)`` commands in [-1, 1] (clipped; NaN or inf raise ``ValueError``).
+
+        Returns
+        -------
+        observations, rewards, terminations, truncations, infos
+            Arrays with ``N`` rows; ``infos`` a dict of arrays.
+        """
+        if not self._started:
+            raise RuntimeError("call reset() before step()")
+        a = np.asarray(actions, dtype=np.float64)
+        n_act = self.single_action_space.shape[0]
+        if a.shape != (self.num_envs, n_act):
+            raise ValueError(f"actions must have shape ({self.num_envs}, {n_act}), got {a.shape}")
+        if not np.all(np.isfinite(a)):
+            bad = np.flatnonzero(~np.all(np.isfinite(a), axis=1))
+            raise ValueError(f"actions must be finite (in [-1, 1]); NaN/inf in envs {bad.tolist()}")
+        self.core.step(a)
+        terminated, truncated = self.core.end_flags()
+        terms = self.core.reward_terms(terminated)
+        restart = self._autoreset
+        if np.any(restart):
+            for i in np.flatnonzero(restart):
+                self._new_episode(int(i), {})
+            terminated = terminated & ~restart
+            truncated = truncated & ~restart
+            for value in terms.values():
+                value[restart] = 0.0
+        rewards = np.zeros(self.num_envs)
+        for value in terms.values():
+            rewards = rewards + value
+        self._autoreset = terminated | truncated
+        obs = self.core.observations(self._rngs)
+        return obs, rewards, terminated, truncated, self._infos(terms)
+
+    def close_extras(self, **kwargs: Any) -> None:
+        """Nothing to release (no sub-processes, no windows)."""
