@@ -63,7 +63,7 @@ class GustAlleviationSB3VecEnv(VecEnv):
 
     # ------------------------------------------------------------------ VecEnv API
     def reset(self) -> np.ndarray:
-        """Reset every sub-environment (with the seeds / options set by ``seed``/``set_options``)."""
+        """Reset every sub-environment (seeds / options from ``seed`` / ``set_options``)."""
         seeds = None if all(s is None for s in self._seeds) else list(self._seeds)
         options = self._options[0] if self._options and self._options[0] else None
         obs, _ = self.venv.reset(seed=seeds, options=options)
