@@ -143,7 +143,9 @@ def add_benchmark_parser(subparsers) -> argparse.ArgumentParser:
     p = subparsers.add_parser(
         "benchmark",
         help="run controllers through a fixed gust suite (results.csv, summary.md, plots)",
-        description=__doc__.split("\n\n")[0],
+        description="Run the uncontrolled reference and controllers through a fixed gust suite; "
+        "write results.csv, summary.md and comparison plots into --out. Exit code 0 once the "
+        "suite has run (failing controllers are rows of the report), 2 for bad arguments.",
     )
     p.add_argument(
         "--controllers",

@@ -394,7 +394,9 @@ def plot_lift_histories(results: Sequence[BenchmarkResult], path: str | Path) ->
     Path
         The file written.
     """
-    return _plot_histories(results, path, "cl", "c_l [-]", "lift, uncontrolled (dashed) vs controlled")
+    return _plot_histories(
+        results, path, "cl", "c_l [-]", "lift, uncontrolled (dashed) vs controlled"
+    )
 
 
 def plot_flap_histories(results: Sequence[BenchmarkResult], path: str | Path) -> Path:

@@ -184,9 +184,7 @@ class _Recorder:
         self.last_info: dict[str, Any] = {}
 
     def add(self, action: np.ndarray, info: dict[str, Any]) -> None:
-        self.rows.append(
-            (info["time_s"], info["cl"], info["cm"], info["ch"], info["gust_le_mps"])
-        )
+        self.rows.append((info["time_s"], info["cl"], info["cm"], info["ch"], info["gust_le_mps"]))
         self.actions.append(np.asarray(action, dtype=np.float64))
         self.positions.append(np.asarray(info["actuator_position"], dtype=np.float64))
         self.rates.append(np.asarray(info["actuator_rate"], dtype=np.float64))
@@ -229,9 +227,7 @@ def _describe(exc: BaseException) -> str:
 def _checked_action(output: Any, n_act: int) -> np.ndarray:
     """The action of a ``predict`` output, or :class:`_ControllerError`."""
     if not (isinstance(output, tuple) and len(output) == 2):
-        raise _ControllerError(
-            f"predict must return (action, state), got {type(output).__name__}"
-        )
+        raise _ControllerError(f"predict must return (action, state), got {type(output).__name__}")
     try:
         action = np.asarray(output[0], dtype=np.float64)
     except (TypeError, ValueError) as exc:
@@ -346,9 +342,7 @@ def _is_factory(value: Any) -> bool:
     return not callable(getattr(value, "predict", None)) and callable(value)
 
 
-def run_case(
-    case: BenchmarkCase, controllers: Mapping[str, Any]
-) -> list[BenchmarkResult]:
+def run_case(case: BenchmarkCase, controllers: Mapping[str, Any]) -> list[BenchmarkResult]:
     """Run the reference and every controller on one case.
 
     Parameters
@@ -384,9 +378,7 @@ def run_case(
                 try:
                     controller = entry(case.config)
                 except Exception as exc:
-                    rows.append(
-                        _row(case, name, None, f"factory raised {_describe(exc)}", None)[0]
-                    )
+                    rows.append(_row(case, name, None, f"factory raised {_describe(exc)}", None)[0])
                     continue
             if not callable(getattr(controller, "predict", None)):
                 message = f"not a controller (no predict method): {type(controller).__name__}"

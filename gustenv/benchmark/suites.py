@@ -20,23 +20,23 @@ after 60 semichords), capped at :data:`MAX_EPISODE_CHORDS` = 300 chords so that 
 override does not make an episode of thousands of steps (the 1-cos peak stays inside the episode
 for chords above about 0.4 m). It is converted to seconds with ``c / U`` of the case.
 
-============== ==== ===============================================================================
-suite          n    cases
-============== ==== ===============================================================================
-``cs25-1cos``  18   CS-25.341(a) 1-cos gusts, H = 9, 20, 35, 50, 75, 107 m at M = 0.3, 0.5, 0.7;
+=============== === ============================================================================
+suite           n   cases
+=============== === ============================================================================
+``cs25-1cos``   18  CS-25.341(a) 1-cos gusts, H = 9, 20, 35, 50, 75, 107 m at M = 0.3, 0.5, 0.7;
                     U_ds = U_ref(h) F_g (H/107)^(1/6) (TAS) at h = 5000 m, F_g = 1, upward
-``von-karman`` 5    von Karman turbulence, L = 762 m, sigma_w = 0.2 U_sigma(h) (CS-25.341(b)),
+``von-karman``  5   von Karman turbulence, L = 762 m, sigma_w = 0.2 U_sigma(h) (CS-25.341(b)),
                     seeds 301-305, M = 0.5, 0.5 s each
 ``sharp-edged`` 6   sharp-edged gusts of +5 and +10 m/s at M = 0.3, 0.5, 0.7
-``vortex``     4    convected vortex, peak upwash 10 m/s, miss distance 0.25, 0.5, 1, 2 chords above
-                    the chord line, core radius 0.1 chord, M = 0.5
-``smoke``      2    1-cos H = 9 m and sharp-edged +5 m/s at M = 0.5 with 5 chords of decay (tests)
-============== ==== ===============================================================================
+``vortex``      4   convected vortex, peak upwash 10 m/s, 0.25, 0.5, 1 and 2 chords above the
+                    chord line, core radius 0.1 chord, M = 0.5
+``smoke``       2   1-cos H = 9 m and sharp-edged +5 m/s at M = 0.5, 5 chords of decay (tests)
+=============== === ============================================================================
 
 Why 0.2 U_sigma: U_sigma (about 25 m/s at 5000 m) is the limit-load design intensity of the
 continuous-turbulence criterion, used with the frequency-domain load ratio A-bar; a time-domain
 record at sigma_w = U_sigma reaches 3 sigma_w = 75 m/s, i.e. w/U up to 0.8 rad at M = 0.3, far
-outside thin-airfoil theory and far beyond a 15 deg flap. 0.2 U_sigma (about 4.9 m/s, sigma_w/U
+outside thin-airfoil theory and far beyond a 15 deg flap. 0.2 U_sigma (about 5.0 m/s, sigma_w/U
 of 0.03 at M = 0.5) is severe but linear, and is the level of the env's fixed validation and test
 scenarios (:mod:`gustenv.envs.scenarios`) and of ``gustenv simulate``, so benchmark and training
 gusts are comparable. The seeds 301-305 are disjoint from those of the scenario sets.
@@ -85,6 +85,7 @@ __all__ = [
     "TURBULENCE_SEEDS",
     "TURBULENCE_MACH",
     "TURBULENCE_DURATION",
+    "TURBULENCE_LENGTH_SCALE",
     "SHARP_AMPLITUDES",
     "SHARP_MACHS",
     "VORTEX_MISS_DISTANCES",
@@ -288,9 +289,7 @@ def cs25_one_minus_cosine_suite(
             gust = OneMinusCosineGust.cs25(
                 gradient, cfg.altitude, flight_profile_alleviation=BENCHMARK_FG, onset=onset
             )
-            case_cfg = replace(
-                cfg, episode_duration=episode_duration(cfg, onset + 2.0 * gradient)
-            )
+            case_cfg = replace(cfg, episode_duration=episode_duration(cfg, onset + 2.0 * gradient))
             cases.append(
                 BenchmarkCase(
                     name=f"1cos H={gradient:g}m M={mach:g}",
@@ -454,16 +453,21 @@ def smoke_suite(config_overrides: Mapping[str, Any] | None = None) -> list[Bench
         cfg,
         episode_duration=episode_duration(cfg, onset + 2.0 * gradient, _SMOKE_DECAY_CHORDS),
     )
-    sharp_cfg = replace(
-        cfg, episode_duration=episode_duration(cfg, onset, _SMOKE_DECAY_CHORDS)
-    )
+    sharp_cfg = replace(cfg, episode_duration=episode_duration(cfg, onset, _SMOKE_DECAY_CHORDS))
     return [
         BenchmarkCase(
-            "smoke 1cos H=9m M=0.5", cos_cfg, gust, "1cos", gradient=gradient,
+            "smoke 1cos H=9m M=0.5",
+            cos_cfg,
+            gust,
+            "1cos",
+            gradient=gradient,
             amplitude=gust.amplitude,
         ),
         BenchmarkCase(
-            "smoke sharp 5m/s M=0.5", sharp_cfg, SharpEdgedGust(5.0, onset=onset), "sharp",
+            "smoke sharp 5m/s M=0.5",
+            sharp_cfg,
+            SharpEdgedGust(5.0, onset=onset),
+            "sharp",
             amplitude=5.0,
         ),
     ]

@@ -175,6 +175,10 @@ class GustDistribution:
         Seed of the turbulence record: None draws a new one per episode from ``np_random``
         (reproducible under ``reset(seed=...)``); an integer >= 0 uses the same record in every
         episode.
+    turbulence_seed_pool : int or None, optional
+        Draw the per-episode seeds from ``[0, pool)`` (default 64 records, each 2**16 samples
+        long and generated once per process, so that resets stay cheap in large vector envs);
+        None draws from ``[0, 2**31 - 1)`` [-].
     vortex_peak_upwash : (float, float), optional
         Range of the convected vortex's peak upwash Gamma / (4 pi sqrt(z_v^2 + r_c^2)), >= 0
         [m/s].
@@ -196,6 +200,7 @@ class GustDistribution:
     sine_reduced_frequency: tuple[float, float] = (0.05, 0.5)
     turbulence_fraction: tuple[float, float] = (0.1, 0.3)
     turbulence_seed: int | None = None
+    turbulence_seed_pool: int | None = 64
     vortex_peak_upwash: tuple[float, float] = (2.0, 15.0)
     vortex_miss_distance: tuple[float, float] = (0.25, 2.0)
     vortex_core_radius: float = 0.1
@@ -255,6 +260,12 @@ class GustDistribution:
                 open_low=True,
             ),
         )
+        if self.turbulence_seed_pool is not None:
+            object.__setattr__(
+                self,
+                "turbulence_seed_pool",
+                _integer("turbulence_seed_pool", self.turbulence_seed_pool, 1),
+            )
         if self.turbulence_seed is not None:
             object.__setattr__(
                 self, "turbulence_seed", _integer("turbulence_seed", self.turbulence_seed, 0)
@@ -474,7 +485,7 @@ class GustEnvConfig:
             raise _fail("report_uncontrolled", "a bool", self.report_uncontrolled)
         s(self, "report_uncontrolled", bool(self.report_uncontrolled))
 
-    # ------------------------------------------------------------------ derived
+        # ------------------------------------------------------------------ derived
         if self.fidelity == "rom" and self.control_period * self.dt < 0.04:
             raise ValueError(
                 "fidelity 'rom' needs a control period control_period * dt >= 0.04 chords "

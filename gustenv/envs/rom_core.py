@@ -80,8 +80,8 @@ class RomCore:
         self.model = model
         self.num_envs = int(num_envs)
         a, b, c, d = model.matrices
-        self._at = np.ascontiguousarray(a.T)
-        self._bt = np.ascontiguousarray(b.T)
+        # one product per step: [x, u_prev] @ [A^T; B^T]
+        self._abt = np.ascontiguousarray(np.vstack([a.T, b.T]))
         self._ct = np.ascontiguousarray(c.T)
         self._dt = np.ascontiguousarray(d.T)
         self.surfaces = config.surfaces
@@ -192,7 +192,7 @@ class RomCore:
         u[:, self._rate_channel] = self.rates * self.seconds_per_chord
         self.sensor_values = self._sample_sensors(slice(None))
         u[:, self._gust_channel] = self.sensor_values[:, 0]
-        self.x = self.x @ self._at + self.u_prev @ self._bt
+        self.x = np.hstack([self.x, self.u_prev]) @ self._abt
         self.y = self.x @ self._ct + u @ self._dt
         self.u_prev = u
 
@@ -220,8 +220,12 @@ class RomCore:
         dt_s = self.control_dt / self.config.control_period
         return np.where(self.steps > 0, (self.steps * self.config.control_period - 0.5) * dt_s, 0.0)
 
-    def observations(self, rngs=None) -> np.ndarray:
-        """Scaled float32 observations ``(N, n_obs)`` (noise drawn from ``rngs[i]``)."""
+    def observations(self, rngs=None, rows=None) -> np.ndarray:
+        """Scaled float32 observations ``(N, n_obs)``.
+
+        Noise (``observation_noise``) is drawn from ``rngs[i]`` for the airfoils selected by
+        the boolean mask ``rows`` (all by default); the other rows carry no noise.
+        """
         cl_s, cm_s, up_s, dcp_s = self.scales
         parts = [
             self.y[:, 0:1] / cl_s,
@@ -235,7 +239,11 @@ class RomCore:
         obs = np.concatenate(parts, axis=1)
         noise = self.config.observation_noise
         if noise > 0.0:
-            obs = obs + noise * np.stack([r.standard_normal(obs.shape[1]) for r in rngs])
+            draw = np.ones(self.num_envs, bool) if rows is None else np.asarray(rows, bool)
+            eps = np.zeros_like(obs)
+            for i in np.flatnonzero(draw):
+                eps[i] = rngs[i].standard_normal(obs.shape[1])
+            obs = obs + noise * eps
         return np.clip(obs, -self.obs_high, self.obs_high).astype(np.float32)
 
     def reward_terms(self, terminated: np.ndarray) -> dict[str, np.ndarray]:

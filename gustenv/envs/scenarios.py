@@ -54,8 +54,9 @@ __all__ = [
     "draw_scenario",
 ]
 
-#: samples of a turbulence record (2**18, a fast FFT size)
-_TURBULENCE_SAMPLES = 2**18
+#: samples of a turbulence record (2**16, a fast FFT size: 4096 chords, about 10 L for a 2 m
+#: chord, far longer than an episode; the record is periodic)
+_TURBULENCE_SAMPLES = 2**16
 #: turbulence record spacing per chord [chords]
 _TURBULENCE_SPACING = 1.0 / 16.0
 #: distance of the vortex beyond the gust onset, in core-corrected miss distances [-]
@@ -230,7 +231,8 @@ def draw_scenario(config: GustEnvConfig, rng: np.random.Generator) -> Scenario:
     if family in ("vonkarman", "dryden"):
         fraction = uniform(dist.turbulence_fraction)
         if dist.turbulence_seed is None:
-            seed = int(rng.integers(0, 2**31 - 1))
+            high = dist.turbulence_seed_pool if dist.turbulence_seed_pool else 2**31 - 1
+            seed = int(rng.integers(0, high))
         else:
             seed = dist.turbulence_seed
         return Scenario(family, cs25_fraction=fraction, seed=seed)

@@ -102,6 +102,7 @@ class GustAlleviationVectorEnv(VectorEnv):
         self._cursor = np.zeros(self.num_envs, dtype=np.int64)
         self._autoreset = np.zeros(self.num_envs, dtype=bool)
         self._started = False
+        self._obs: np.ndarray | None = None
 
     # ------------------------------------------------------------------ helpers
     def _new_episode(self, i: int, options: dict) -> None:
@@ -200,7 +201,11 @@ class GustAlleviationVectorEnv(VectorEnv):
         self._autoreset[mask] = False
         self._started = True
         zero = {k: np.zeros(self.num_envs) for k in ("cl", "cm", "effort", "rate", "termination")}
-        return self.core.observations(self._rngs), self._infos(zero)
+        obs = self.core.observations(self._rngs, rows=mask)
+        if self._obs is not None:
+            obs[~mask] = self._obs[~mask]  # the others keep their last observation
+        self._obs = obs.copy()
+        return obs, self._infos(zero)
 
     def step(self, actions):
         """Step every sub-environment (those that ended last step are reset instead).
@@ -240,6 +245,7 @@ class GustAlleviationVectorEnv(VectorEnv):
             rewards = rewards + value
         self._autoreset = terminated | truncated
         obs = self.core.observations(self._rngs)
+        self._obs = obs.copy()
         return obs, rewards, terminated, truncated, self._infos(terms)
 
     def close_extras(self, **kwargs: Any) -> None:

@@ -38,6 +38,7 @@ from __future__ import annotations
 
 import abc
 from dataclasses import dataclass
+from collections import OrderedDict
 from functools import cached_property
 from typing import Any
 
@@ -55,6 +56,24 @@ __all__ = ["SpectralTurbulence", "VonKarmanTurbulence", "DrydenTurbulence"]
 MAX_RECORD_SAMPLES = 2**27
 _DEFAULT_SPACING = 0.25  # [m]
 _DEFAULT_RECORD_LENGTH = 2**18 * _DEFAULT_SPACING  # 65 536 m, 86 von Karman length scales
+
+
+#: records generated in this process, keyed by every parameter that determines them (the
+#: arrays are read-only, so sharing them between equal gust objects is safe)
+_RECORDS: OrderedDict = OrderedDict()
+_RECORDS_MAX = 128
+
+
+def _cached_record(key, gust):
+    record = _RECORDS.get(key)
+    if record is None:
+        record = gust._generate()
+        _RECORDS[key] = record
+        if len(_RECORDS) > _RECORDS_MAX:
+            _RECORDS.popitem(last=False)
+    else:
+        _RECORDS.move_to_end(key)
+    return record
 
 
 class SpectralTurbulence(GustField):
@@ -129,6 +148,17 @@ class SpectralTurbulence(GustField):
         Generated on first access from :attr:`seed` and cached (the cache is not pickled: an
         unpickled copy regenerates the identical record). Both arrays are read-only.
         """
+        key = (
+            type(self).__name__,
+            self.intensity,
+            self.length_scale,
+            self.seed,
+            self.num_samples,
+            self.spacing,
+        )
+        return _cached_record(key, self)
+
+    def _generate(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         n = self.num_samples
         rng = np.random.default_rng(self.seed)
         noise_spectrum = scipy.fft.rfft(rng.standard_normal(n))

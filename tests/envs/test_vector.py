@@ -343,9 +343,11 @@ def test_train_set_draws_a_scenario_per_sub_env():
     assert len(set(names)) == 16
     families = {name.split()[0] for name in names}
     assert len(families) >= 3
-    # a fresh reset of the same seed draws the same ones, a different seed other ones
+    # a fresh reset of the same seed draws the same ones; sub-env i of seed 1 is seeded 1 + i,
+    # as sub-env i + 1 of seed 0
     assert list(env.reset(seed=0)[1]["scenario"]) == names
-    assert set(env.reset(seed=1)[1]["scenario"]).isdisjoint(names[:1])
+    shifted = list(env.reset(seed=1)[1]["scenario"])
+    assert shifted[:-1] == names[1:] and shifted[-1] not in names
 
 
 def test_validation_set_cycles_per_sub_env():
@@ -395,12 +397,6 @@ def test_reset_mask_resets_only_the_masked_sub_envs():
         env.reset(options={"reset_mask": np.ones(n + 1, bool)})
 
 
-@pytest.mark.xfail(
-    reason="known bug: reset(reset_mask) re-draws the observation noise of the unmasked "
-    "sub-envs (RomCore.observations noises every row), changing their observations and "
-    "advancing their generators",
-    strict=False,
-)
 def test_masked_reset_leaves_the_noise_of_the_other_sub_envs_alone():
     n, seed = 3, 13
     mask = np.array([True, False, False])

@@ -1,0 +1,84 @@
+"""Benchmark report: results.csv with units in the header, summary.md, plots."""
+
+import csv
+
+import numpy as np
+import pytest
+
+from gustenv.benchmark.report import (
+    CSV_COLUMNS,
+    format_case_table,
+    summary_rows,
+    write_report,
+)
+from gustenv.benchmark.runner import REFERENCE, run_suite
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+class Half:
+    """Flap at half the preview feed-forward: some alleviation, deterministic."""
+
+    def reset(self):
+        pass
+
+    def predict(self, obs, deterministic=True):
+        return np.array([-0.313 * obs[4]]), None
+
+
+class Broken:
+    def predict(self, obs, deterministic=True):
+        return np.array([np.nan]), None
+
+
+@pytest.fixture(scope="module")
+def results():
+    return run_suite("smoke", {"half": Half(), "broken": Broken()}, progress=False)
+
+
+def test_results_csv(results, tmp_path):
+    paths = write_report(results, tmp_path / "out", plots=False)
+    assert set(paths) == {"results", "summary"}
+    text = paths["results"].read_text()
+    header = text.splitlines()[0]
+    assert header == ",".join(CSV_COLUMNS)
+    # the columns of the issue, in this order, with their units
+    wanted = (
+        "case,controller,mach,gradient_m,peak_dcl,rms_dcl,peak_dcm,rms_dcm,peak_reduction_cl,"
+        "rms_reduction_cl,peak_flap_deg,peak_flap_rate_deg_s,limit_hit,cost,failed,message"
+    ).split(",")
+    columns = header.split(",")
+    assert [c for c in columns if c in wanted] == wanted
+    rows = list(csv.DictReader(text.splitlines()))
+    assert len(rows) == len(results) == 6
+    for row, res in zip(rows, results, strict=True):
+        assert row["case"] == res.case and row["controller"] == res.controller
+        assert row["failed"] == ("true" if res.failed else "false")
+        if res.failed:
+            assert row["peak_dcl"] == "nan" and "finite" in row["message"]
+        else:
+            assert float(row["peak_dcl"]) == pytest.approx(res.peak_dcl, rel=1e-8)
+            assert float(row["cost"]) == pytest.approx(res.cost, rel=1e-8)
+    sharp = [r for r in rows if r["case"].startswith("smoke sharp")]
+    assert sharp[0]["gradient_m"] == ""  # no gradient for a sharp-edged gust
+    assert not (tmp_path / "out" / "lift_histories.png").exists()
+
+
+def test_summary_and_plots(results, tmp_path):
+    paths = write_report(results, tmp_path, title="smoke test")
+    md = paths["summary"].read_text(encoding="utf-8")
+    assert md.startswith("# smoke test")
+    assert "## Per controller" in md and "## Peak lift reduction per case" in md
+    assert "| broken |" in md and "2/2" in md  # both cases failed
+    assert "## Failures" in md
+    for key in ("lift", "flap", "reductions"):
+        assert paths[key].read_bytes()[:8] == PNG
+    stats = {s["controller"]: s for s in summary_rows(results)}
+    assert stats[REFERENCE]["mean_peak_reduction_cl"] == 0.0
+    assert stats["broken"]["failed"] == 2 and stats["half"]["failed"] == 0
+    half = [r for r in results if r.controller == "half"]
+    assert stats["half"]["mean_peak_reduction_cl"] == pytest.approx(
+        np.mean([r.peak_reduction_cl for r in half]), rel=1e-12
+    )
+    table = format_case_table(results)
+    assert table.count("failed") == 2 and "half [%]" in table
