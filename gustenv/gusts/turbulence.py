@@ -37,8 +37,8 @@ References
 from __future__ import annotations
 
 import abc
-from dataclasses import dataclass
 from collections import OrderedDict
+from dataclasses import dataclass
 from functools import cached_property
 from typing import Any
 

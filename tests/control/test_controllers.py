@@ -18,8 +18,10 @@ def config():
 
 @pytest.fixture(scope="module")
 def gusts(config):
-    return [OneMinusCosineGust.cs25(h, altitude=config.altitude, onset=config.gust_onset)
-            for h in (20.0, 75.0)]
+    return [
+        OneMinusCosineGust.cs25(h, altitude=config.altitude, onset=config.gust_onset)
+        for h in (20.0, 75.0)
+    ]
 
 
 def test_lqr_gain_satisfies_the_riccati_equation(config):

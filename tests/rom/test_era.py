@@ -13,8 +13,9 @@ def test_era_recovers_a_known_system():
     markov = pulse_response(a, b, c, d, 60)
     a2, b2, c2, d2 = era(markov, n, 20, 20)
     np.testing.assert_allclose(pulse_response(a2, b2, c2, d2, 60), markov, atol=1e-9)
-    np.testing.assert_allclose(np.sort(np.abs(np.linalg.eigvals(a2))),
-                               np.sort(np.abs(np.linalg.eigvals(a))), atol=1e-8)
+    np.testing.assert_allclose(
+        np.sort(np.abs(np.linalg.eigvals(a2))), np.sort(np.abs(np.linalg.eigvals(a))), atol=1e-8
+    )
 
 
 def test_hankel_needs_enough_samples():

@@ -5,7 +5,7 @@ import pytest
 
 from gustenv import reference as ref
 from gustenv.rom import INPUTS, RomSpec, identify, load
-from gustenv.rom.check import solver_incidence, time_error, frequency_response
+from gustenv.rom.check import frequency_response, solver_incidence, time_error
 from gustenv.validation.checks import harmonic_amplitude
 
 
