@@ -1,4 +1,4 @@
-"""Command-line interface: ``gustenv validate``, ``gustenv indicial``, ``gustenv simulate``."""
+"""Command-line interface: ``gustenv validate``, ``indicial``, ``simulate``, ``benchmark``."""
 
 from __future__ import annotations
 
@@ -120,7 +120,7 @@ def _cmd_indicial(args: argparse.Namespace) -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    """The ``gustenv`` argument parser (sub-commands ``validate``, ``indicial``, ``simulate``)."""
+    """The ``gustenv`` argument parser (``validate``, ``indicial``, ``simulate``, ``benchmark``)."""
     parser = argparse.ArgumentParser(prog="gustenv", description=__doc__)
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -164,6 +164,10 @@ def build_parser() -> argparse.ArgumentParser:
     from .envs.simulate import add_simulate_parser
 
     add_simulate_parser(sub)
+
+    from .benchmark.cli import add_benchmark_parser
+
+    add_benchmark_parser(sub)
     return parser
 
 

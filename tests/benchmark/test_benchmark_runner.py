@@ -236,3 +236,26 @@ def test_load_sb3_without_sb3_is_a_clear_error(monkeypatch, tmp_path):
         load_sb3_controller(tmp_path / "model.zip")
     with pytest.raises(ValueError, match="algo must be one of"):
         load_sb3_controller(tmp_path / "model.zip", algo="dqn")
+
+
+def test_rom_and_full_give_the_same_reductions():
+    """Issue acceptance: a controller scores the same on the ROM and on the full solver."""
+    from dataclasses import replace
+
+    from gustenv.benchmark import make_suite, run_suite
+    from gustenv.control import make_controller
+
+    case = next(c for c in make_suite("smoke") if c.family == "1cos")
+    scores = {}
+    for fidelity in ("rom", "full"):
+        c = replace(case, config=replace(case.config, fidelity=fidelity))
+        rows = run_suite(
+            [c],
+            {n: (lambda cfg, n=n: make_controller(n, cfg)) for n in ("feedforward", "lqg")},
+            progress=False,
+        )
+        scores[fidelity] = {r.controller: r.peak_reduction_cl for r in rows}
+    for name in ("feedforward", "lqg"):
+        # within 2 percentage points (issue tolerance; measured ~0.1 pp)
+        assert abs(scores["rom"][name] - scores["full"][name]) < 0.02
+        assert scores["rom"][name] > 0.3
