@@ -17,7 +17,7 @@ on the defaults).
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field, fields, replace
 from typing import Any
 
 import numpy as np
@@ -533,6 +533,40 @@ class GustEnvConfig:
         """Distance of a discrete gust's start upstream of the leading edge at t = 0 [m]."""
         furthest = max(self.preview_distances, default=0.0)
         return (furthest + self.gust_onset_chords) * self.chord
+
+    @classmethod
+    def resolve(cls, config: GustEnvConfig | None, overrides: dict) -> GustEnvConfig:
+        """A config from an optional base config and keyword overrides of its fields.
+
+        Parameters
+        ----------
+        config : GustEnvConfig or None
+            Base configuration (default: all defaults).
+        overrides : dict
+            Field names and values replacing those of the base (validated again).
+
+        Returns
+        -------
+        GustEnvConfig
+
+        Raises
+        ------
+        TypeError
+            If ``config`` is not a GustEnvConfig or an override is not a field.
+        """
+        if config is None:
+            config = cls()
+        elif not isinstance(config, cls):
+            raise TypeError(f"config must be a GustEnvConfig or None, got {type(config).__name__}")
+        if overrides:
+            unknown = sorted(set(overrides) - set(cls.field_names()))
+            if unknown:
+                raise TypeError(
+                    f"unknown GustEnvConfig field(s) {unknown}; valid fields are "
+                    f"{list(cls.field_names())}"
+                )
+            config = replace(config, **overrides)
+        return config
 
     @classmethod
     def field_names(cls) -> tuple[str, ...]:

@@ -11,7 +11,6 @@ from __future__ import annotations
 
 import math
 from collections import deque
-from dataclasses import replace
 from typing import Any, Protocol
 
 import gymnasium as gym
@@ -232,18 +231,7 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         render_mode: str | None = None,
         **overrides: Any,
     ):
-        if config is None:
-            config = GustEnvConfig()
-        elif not isinstance(config, GustEnvConfig):
-            raise TypeError(f"config must be a GustEnvConfig or None, got {type(config).__name__}")
-        if overrides:
-            unknown = sorted(set(overrides) - set(GustEnvConfig.field_names()))
-            if unknown:
-                raise TypeError(
-                    f"unknown GustEnvConfig field(s) {unknown}; valid fields are "
-                    f"{list(GustEnvConfig.field_names())}"
-                )
-            config = replace(config, **overrides)
+        config = GustEnvConfig.resolve(config, overrides)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(
                 f"render_mode must be None or one of {self.metadata['render_modes']}, "

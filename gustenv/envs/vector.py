@@ -13,7 +13,6 @@ episode ends resets that sub-environment and returns its first observation with 
 
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -31,20 +30,8 @@ __all__ = ["GustAlleviationVectorEnv", "resolve_config"]
 
 
 def resolve_config(config: GustEnvConfig | None, overrides: dict) -> GustEnvConfig:
-    """A config from an optional base and keyword overrides (as the single env takes them)."""
-    if config is None:
-        config = GustEnvConfig()
-    elif not isinstance(config, GustEnvConfig):
-        raise TypeError(f"config must be a GustEnvConfig or None, got {type(config).__name__}")
-    if overrides:
-        unknown = sorted(set(overrides) - set(GustEnvConfig.field_names()))
-        if unknown:
-            raise TypeError(
-                f"unknown GustEnvConfig field(s) {unknown}; valid fields are "
-                f"{list(GustEnvConfig.field_names())}"
-            )
-        config = replace(config, **overrides)
-    return config
+    """A config from an optional base and keyword overrides (see ``GustEnvConfig.resolve``)."""
+    return GustEnvConfig.resolve(config, overrides)
 
 
 class GustAlleviationVectorEnv(VectorEnv):
