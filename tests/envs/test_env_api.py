@@ -46,8 +46,9 @@ def _assert_identical(run_a, run_b):
         ("camber", dict(scenario_set="test", report_uncontrolled=True, mach=1.5)),
     ],
 )
-def test_gymnasium_check_env_without_warnings(actuator, extra):
-    env = gym.make(ENV_ID, actuator=actuator, n_panels=20, n_taps=3, **extra)
+@pytest.mark.parametrize("fidelity", ["rom", "full"])
+def test_gymnasium_check_env_without_warnings(actuator, extra, fidelity):
+    env = gym.make(ENV_ID, actuator=actuator, n_panels=20, n_taps=3, fidelity=fidelity, **extra)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         check_env(env.unwrapped)
@@ -55,10 +56,11 @@ def test_gymnasium_check_env_without_warnings(actuator, extra):
     env.close()
 
 
-@pytest.mark.parametrize("actuator", ["flap", "flap+pitch"])
-def test_sb3_check_env_without_warnings(actuator):
+@pytest.mark.parametrize("actuator", ["flap", "camber", "pitch", "flap+pitch"])
+@pytest.mark.parametrize("fidelity", ["rom", "full"])
+def test_sb3_check_env_without_warnings(actuator, fidelity):
     sb3_checker = pytest.importorskip("stable_baselines3.common.env_checker")
-    env = GustAlleviationEnv(actuator=actuator, n_panels=20)
+    env = GustAlleviationEnv(actuator=actuator, n_panels=20, fidelity=fidelity)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         sb3_checker.check_env(env, warn=True)
