@@ -97,7 +97,7 @@ class RomSpec:
     taps: tuple = ()
     n_samples: int | None = None
     record_chords: float = 60.0
-    error_target: float = 0.005
+    error_target: float = 0.002
     max_order: int = 80
     wake_lag: float = 0.0
 

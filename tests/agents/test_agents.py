@@ -1,0 +1,219 @@
+"""Smoke tests of the reference-agent scripts ``agents/train.py`` and ``agents/evaluate.py``:
+short PPO / SAC / TD3 runs, same-seed determinism, ``--resume``, evaluation on the "smoke"
+suite and clear errors for bad configuration files. Runs are a few hundred to 2000 env steps
+with small networks: they test the plumbing, not the learning.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+pytest.importorskip("stable_baselines3")
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = ROOT / "configs"
+ENV_CONFIG = CONFIGS / "env" / "cs25.yaml"
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(f"agents_{name}", ROOT / "agents" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+train = _load("train")
+evaluate = _load("evaluate")
+
+
+def small_config(tmp: Path, algo: str, **extra) -> Path:
+    """A copy of configs/ALGO.yaml with a small network and short warm-up."""
+    import yaml
+
+    data = yaml.safe_load((CONFIGS / f"{algo}.yaml").read_text())
+    hyper = data[train.ENV_ID]
+    hyper["policy_kwargs"] = "dict(net_arch=[16, 16])"
+    if algo == "ppo":
+        hyper.update(n_steps=64, batch_size=64, n_epochs=2)
+    else:
+        hyper.update(learning_starts=200, batch_size=32, buffer_size=5000, gradient_steps=1)
+    hyper.update(extra)
+    path = tmp / f"{algo}.yaml"
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def train_args(config: Path, algo: str, out: Path, timesteps: int, *more: str) -> list[str]:
+    return [
+        "--algo", algo, "--config", str(config), "--env-config", str(ENV_CONFIG),
+        "--timesteps", str(timesteps), "--seed", "3", "--out", str(out), "--n-envs", "2",
+        "--eval-freq", "500", "--eval-episodes", "1", "--checkpoint-freq", "500",
+        "--no-progress", *more,
+    ]  # fmt: skip
+
+
+def run_script(argv: list[str]) -> subprocess.CompletedProcess:
+    """agents/train.py in a fresh interpreter (a fresh process is what a user reruns)."""
+    command = [sys.executable, str(ROOT / "agents" / "train.py"), *argv]
+    proc = subprocess.run(command, cwd=ROOT, capture_output=True, text=True, timeout=120)
+    assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def params(path: Path, algo: str) -> dict[str, np.ndarray]:
+    import stable_baselines3
+
+    model = getattr(stable_baselines3, algo.upper()).load(str(path), device="cpu")
+    return {k: v.detach().numpy().copy() for k, v in model.policy.state_dict().items()}
+
+
+@pytest.fixture(scope="module")
+def ppo_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("ppo")
+    config = small_config(tmp, "ppo")
+    out = tmp / "run"
+    # through the command line, as a user would
+    proc = run_script(train_args(config, "ppo", out, 1024))
+    assert "env steps/s" in proc.stdout
+    return tmp, config, out
+
+
+@pytest.fixture(scope="module")
+def sac_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("sac")
+    config = small_config(tmp, "sac")
+    out = tmp / "run"
+    assert train.main(train_args(config, "sac", out, 1000)) == 0
+    return tmp, config, out
+
+
+def check_run_files(out: Path, off_policy: bool) -> None:
+    for name in ("model.zip", "vecnormalize.pkl", "config.yaml", "train_log.csv"):
+        assert (out / name).is_file(), name
+    with (out / "train_log.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    assert rows and set(train.LOG_COLUMNS) <= set(rows[0])
+    assert np.isfinite(float(rows[-1]["eval_mean_reward"]))  # evaluated on "validation"
+    checkpoints = out / "checkpoints"
+    assert list(checkpoints.glob("rl_model_*_steps.zip"))
+    assert list(checkpoints.glob("rl_model_vecnormalize_*_steps.pkl"))
+    assert bool(list(checkpoints.glob("rl_model_replay_buffer_*_steps.pkl"))) == off_policy
+
+
+def test_ppo_run_writes_model_statistics_config_and_log(ppo_run):
+    import yaml
+
+    _, _, out = ppo_run
+    check_run_files(out, off_policy=False)
+    resolved = yaml.safe_load((out / "config.yaml").read_text())
+    assert resolved["algo"] == "ppo" and resolved["num_timesteps"] == 1024
+    assert resolved["env_config"]["episode_steps"] == 400  # from the env file
+    assert resolved["env_config"]["gusts"]["families"] == ["1cos", "sharp", "vonkarman"]
+
+
+def test_sac_run_writes_replay_buffer_checkpoints(sac_run):
+    check_run_files(sac_run[2], off_policy=True)
+
+
+def test_td3_run(tmp_path):
+    config = small_config(tmp_path, "td3")
+    out = tmp_path / "run"
+    assert train.main(train_args(config, "td3", out, 1000)) == 0
+    check_run_files(out, off_policy=True)
+
+
+def test_same_seed_gives_the_same_ppo_model(ppo_run, tmp_path):
+    _, config, first = ppo_run
+    second = tmp_path / "again"
+    run_script(train_args(config, "ppo", second, 1024))
+    a, b = params(first / "model.zip", "ppo"), params(second / "model.zip", "ppo")
+    assert a.keys() == b.keys()
+    for key in a:
+        np.testing.assert_array_equal(a[key], b[key], err_msg=key)
+
+
+def test_resume_continues_from_the_last_checkpoint(sac_run, capsys):
+    _, config, out = sac_run
+    before = params(out / "model.zip", "sac")
+    assert train.main(train_args(config, "sac", out, 2000, "--resume")) == 0
+    assert "resumed from" in capsys.readouterr().out
+    import stable_baselines3
+
+    model = stable_baselines3.SAC.load(str(out / "model.zip"), device="cpu")
+    assert model.num_timesteps == 2000
+    assert (out / "checkpoints" / "rl_model_2000_steps.zip").is_file()
+    after = params(out / "model.zip", "sac")
+    assert any(not np.array_equal(before[k], after[k]) for k in before)  # it trained on
+    with (out / "train_log.csv").open() as handle:
+        steps = [int(r["timesteps"]) for r in csv.DictReader(handle)]
+    assert steps[0] == 500 and steps[-1] == 2000  # one log across both sessions
+
+
+def test_evaluate_writes_a_row_for_the_model_and_appends(ppo_run, tmp_path):
+    _, _, out = ppo_run
+    report = tmp_path / "bench"
+    argv = [str(out), "--suite", "smoke", "--out", str(report), "--no-plots", "--no-progress"]
+    assert evaluate.main([*argv, "--name", "ppo-smoke"]) == 0
+    assert evaluate.main([*argv, "--name", "again", "--compare", "--controllers", "zero"]) == 0
+    with (report / "results.csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    by_controller = {}
+    for row in rows:
+        by_controller.setdefault(row["controller"], []).append(row)
+    assert set(by_controller) == {"uncontrolled", "ppo-smoke", "again", "zero"}
+    assert all(len(v) == 2 for v in by_controller.values())  # 2 cases, reference not doubled
+    assert all(r["failed"] == "false" for r in rows)
+    # same policy, same cases: the same metrics as the first evaluation
+    assert [r["peak_dcl"] for r in by_controller["ppo-smoke"]] == [
+        r["peak_dcl"] for r in by_controller["again"]
+    ]
+    assert "ppo-smoke" in (report / "summary.md").read_text()
+
+
+@pytest.mark.parametrize(
+    "text, message",
+    [
+        ("gustenv/GustAlleviation-v0: [1, 2\n", "not valid YAML"),
+        ("CartPole-v1:\n  n_envs: 2\n", "expected the top-level key"),
+        ("gustenv/GustAlleviation-v0:\n  learning_rat: 0.001\n", "unknown key 'learning_rat'"),
+        ("gustenv/GustAlleviation-v0:\n  normalize: maybe\n", "normalize"),
+        ("gustenv/GustAlleviation-v0:\n  env_kwargs:\n    mach_number: 0.5\n", "'mach_number'"),
+        ("gustenv/GustAlleviation-v0:\n  env_kwargs:\n    episode_steps: -3\n", "episode_steps"),
+    ],
+)
+def test_bad_hyperparameter_file_is_a_clear_error(tmp_path, capsys, text, message):
+    path = tmp_path / "bad.yaml"
+    path.write_text(text)
+    argv = ["--algo", "ppo", "--config", str(path), "--timesteps", "10", "--out", str(tmp_path)]
+    assert train.main(argv) == 2
+    err = capsys.readouterr().err
+    assert str(path) in err and message in err
+
+
+def test_bad_env_file_names_the_file_and_key(tmp_path, capsys):
+    path = tmp_path / "env.yaml"
+    path.write_text("mach: 0.5\ngusts:\n  familys: [1cos]\n")
+    argv = [
+        "--algo", "sac", "--config", str(CONFIGS / "sac.yaml"), "--env-config", str(path),
+        "--timesteps", "10", "--out", str(tmp_path / "run"),
+    ]  # fmt: skip
+    assert train.main(argv) == 2
+    err = capsys.readouterr().err
+    assert str(path) in err and "gusts.familys" in err
+
+
+@pytest.mark.parametrize("algo", ["ppo", "sac", "td3"])
+def test_shipped_configs_are_valid(algo):
+    hyper = train.load_hyperparameters(CONFIGS / f"{algo}.yaml", algo)
+    env = train.load_env_overrides(ENV_CONFIG)
+    config = train.build_env_config([("env_kwargs", hyper.get("env_kwargs") or {}), ("env", env)])
+    assert config.mach == 0.5 and config.actuator == "flap"
+    assert 300 <= config.max_episode_steps <= 400
+    assert 0.98 <= hyper["gamma"] <= 0.99
