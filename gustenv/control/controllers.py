@@ -187,7 +187,9 @@ class PreviewFeedforward:
 class LQGController:
     """LQR on the ROM state, actuator state and previewed gust, with a Kalman filter.
 
-    The augmented state is ``z = [x, p_k, p_{k-1}, w_k .. w_{k+P}]``; the feedback
+    The augmented state is ``z = [x, p_k, p_{k-1}, w_k .. w_{k+P}]`` and, with
+    ``integral=True``, the sum of the measured lift ``s_k`` (integral action, frozen
+    while the actuator saturates: conditional-integration anti-windup); the feedback
     ``c_k = -K z_k`` minimises ``sum z^T Q z + c^T R c`` on the linear model
     (:func:`gustenv.control.tuning.design_lqg` builds ``K``, ``Q``, ``R`` and the filter
     gain ``L``). The ROM state is estimated from the measured ``c_l``, ``c_m``.
@@ -202,21 +204,25 @@ class LQGController:
         Kalman gain ``L``, shape ``(n_x, 2)``.
     design : dict, optional
         The design weights and figures (reported).
+    integral : bool, optional
+        Whether ``K`` includes the lift-integral state (last column).
     """
 
-    def __init__(self, plant: Plant, gain, filter_gain, design=None):
+    def __init__(self, plant: Plant, gain, filter_gain, design=None, integral=False):
         self.plant = plant
         self.n_act = plant.n_act
         self.K = np.asarray(gain)
         self.L = np.asarray(filter_gain)
         self.design = design or {}
+        self.integral = bool(integral)
         self.register = _GustRegister(plant.layout, 0)
         self.reset()
 
     def reset(self) -> None:
-        """Start from rest: zero state estimate, empty gust register."""
+        """Start from rest: zero state estimate, empty gust register and lift integral."""
         self.register.reset()
         self._xpred = None
+        self._s = None
 
     def predict(self, obs, state=None, episode_start=None, deterministic: bool = True):
         """Action(s) for the observation(s)."""
@@ -234,8 +240,18 @@ class LQGController:
         feed = p @ (pl.D_pos + pl.D_rate).T - pprev @ pl.D_rate.T + w0[:, None] * pl.D_gust[None]
         yhat = self._xpred @ pl.C.T + feed
         x = self._xpred + (y - yhat) @ self.L.T
-        z = np.concatenate([x, p, pprev, g], axis=1)
+        parts = [x, p, pprev, g]
+        if self.integral:
+            if self._s is None or self._s.shape[0] != n:
+                self._s = np.zeros(n)
+            parts.append(self._s[:, None])
+        z = np.concatenate(parts, axis=1)
         c = -z @ self.K.T
+        if self.integral:
+            saturated = np.any(np.abs(c) >= pl.limits, axis=1) | np.any(
+                np.abs(pl.layout.rates(o)) > 0.98, axis=1
+            )
+            self._s = np.where(saturated, self._s, self._s + y[:, 0])
         self._xpred = (
             x @ pl.A.T
             + p @ (pl.B_pos + pl.B_rate).T

@@ -262,17 +262,17 @@ def _lqr_closed_loop(az, bz, ez, k, gust: np.ndarray, preview: int) -> np.ndarra
 
 @functools.lru_cache(maxsize=32)
 def design_lqg(config):
-    """Preview LQR weights and gains that respect the actuator limits, plus the Kalman gain.
+    """Preview LQG with integral action, its weights tuned on the ROM like the PID's gains.
 
     Costs per sample: ``(c_l/0.03)^2 + (c_m/0.25)^2 / 10`` on the loads (the env's reward
-    shape, the lift scaled to a fraction of the gust loads) plus ``q_e (p/p_max)^2`` and
-    ``q_r (rate/rate_max)^2`` with ``q_e = 1e-3``, ``q_r = 1e-2``. With these weights the
-    unconstrained linear loop stays inside the actuator limits wherever the gust can be
-    cancelled within them; where it cannot (the shortest CS-25 gusts need more than the
-    rate limit, the largest ones at low speed more than the flap travel) the actuator
-    model clips the command, as it does for every controller. The peak position and rate
-    demands of the linear loop on the tuning gusts, relative to the limits, are reported
-    in ``design`` (``position_margin``, ``rate_margin``).
+    shape, the lift scaled to a fraction of the gust loads), ``1e-3 (p/p_max)^2`` on the
+    actuator position, ``1e-2 (rate/rate_max)^2`` on its rate and ``0.1 s^2`` on the lift
+    integral ``s`` (integral action removes the slow residual of the finite preview on
+    long gusts). Where the demand exceeds the limits (the shortest gusts need more than
+    the rate limit, the largest at low speed more than the flap travel) the actuator model
+    clips the command, as for every controller, and the integral is frozen; the peak
+    demands of the unconstrained linear loop on the tuning gusts, relative to the limits,
+    are reported in ``design`` together with the PID's tuning objective for comparison.
 
     Parameters
     ----------
@@ -282,8 +282,8 @@ def design_lqg(config):
     Returns
     -------
     LQGController
-        The controller (``.design`` holds the weights, the limit margins reached and the
-        unconstrained quadratic cost of the linear loop per tuning gust).
+        The controller; ``.design`` holds the weights, the limit margins of the linear
+        loop, its unconstrained quadratic load cost per tuning gust and the objective.
     """
     from gustenv.envs.gust_alleviation import CL_SCALE, CM_SCALE
 
@@ -291,50 +291,71 @@ def design_lqg(config):
     offsets = np.rint(plant.layout.preview_offsets).astype(int)
     preview = int(offsets.max()) if offsets.size else 0
     az, bz, ez, cy = augmented_system(plant, preview)
+    nz = az.shape[0]
     nx, na = plant.nx, plant.n_act
     ip, iq = nx, nx + na
-    cl_ref = 0.03
-    wy = np.diag([1.0 / cl_ref**2, 0.1 / CM_SCALE**2])
+    wy = np.diag([1.0 / 0.03**2, 0.1 / CM_SCALE**2])
     q_loads = cy.T @ wy @ cy
-    sel_p = np.zeros((na, az.shape[0]))
+    sel_p = np.zeros((na, nz))
     sel_p[:, ip:iq] = np.diag(1.0 / plant.limits)
-    sel_r = np.zeros((na, az.shape[0]))
+    sel_r = np.zeros((na, nz))
     sel_r[:, ip:iq] = np.diag(1.0 / (plant.rate_limits * plant.T))
     sel_r[:, iq : iq + na] = -np.diag(1.0 / (plant.rate_limits * plant.T))
     r = 1e-6 * np.eye(na)
-    # tuning gusts sampled at the leading edge (w/U)
-    u = config.flight.airspeed
-    gusts = tuning_gusts(config)
-    steps = _steps_for(config, gusts)
-    xs = u * config.control_dt * np.arange(steps)
-    records = [np.asarray(g.profile(xs)) / u for g in gusts]
-    q_e, q_r = 1e-3, 1e-2
-    for _ in range(1):
-        q = q_loads + q_e * sel_p.T @ sel_p + q_r * sel_r.T @ sel_r
-        q = 0.5 * (q + q.T) + 1e-12 * np.eye(q.shape[0])
-        k = lqr_gain(az, bz, q, r)
-        pos_margin = rate_margin = 0.0
-        costs = []
-        for rec in records:
-            z = _lqr_closed_loop(az, bz, ez, k, rec, preview)
-            pos_margin = max(pos_margin, np.max(np.abs(z @ sel_p.T)))
-            rate_margin = max(rate_margin, np.max(np.abs(z @ sel_r.T)))
-            costs.append(float(np.sum(np.einsum("ij,jk,ik->i", z, q_loads, z))))
+    # with the integral state s_{k+1} = s_k + c_l(z_k)
+    a2 = np.zeros((nz + 1, nz + 1))
+    a2[:nz, :nz] = az
+    a2[nz, :nz] = cy[0]
+    a2[nz, nz] = 1.0
+    b2 = np.vstack([bz, np.zeros((1, na))])
     # steady-state Kalman filter on the ROM state: process noise through the gust channel
     sigma_y = max(config.observation_noise, 1e-3)
     wn = 1e-2 * np.outer(plant.B_gust, plant.B_gust) + 1e-8 * np.eye(nx)
     vn = np.diag([(sigma_y * CL_SCALE) ** 2, (sigma_y * CM_SCALE) ** 2])
     pf = sla.solve_discrete_are(plant.A.T, plant.C.T, wn, vn)
     gain_l = pf @ plant.C.T @ np.linalg.inv(plant.C @ pf @ plant.C.T + vn)
+
+    gusts = tuning_gusts(config)
+    steps = _steps_for(config, gusts)
+    ref = closed_loop(config, gusts, ZeroController(na), steps, plant.model)
+    peak0 = np.max(np.abs(ref["cl"]), axis=0)
+    rms0 = np.sqrt(np.mean(ref["cl"] ** 2, axis=0))
+    u = config.flight.airspeed
+    xs = u * config.control_dt * np.arange(steps)
+    records = [np.asarray(g.profile(xs)) / u for g in gusts]
+    q_r, q_s = 1e-2, 0.1
+    q = np.zeros((nz + 1, nz + 1))
+    q[:nz, :nz] = q_loads + 1e-3 * sel_p.T @ sel_p + q_r * sel_r.T @ sel_r
+    q[nz, nz] = q_s
+    q = 0.5 * (q + q.T) + 1e-12 * np.eye(nz + 1)
+    k = lqr_gain(a2, b2, q, r)
+    # the PID's tuning objective on the tuning gusts, for comparison
+    run = closed_loop(
+        config, gusts, LQGController(plant, k, gain_l, integral=True), steps, plant.model
+    )
+    peak = np.max(np.abs(run["cl"]), axis=0) / peak0
+    rms = np.sqrt(np.mean(run["cl"] ** 2, axis=0)) / rms0
+    objective = float(np.mean(peak) + 0.2 * np.mean(rms) + 0.05 * np.mean(run["limit_hits"] > 0))
+    # margins and unconstrained load cost of the linear loop (without the integral state)
+    k_lin = k[:, :nz]
+    pos_margin = rate_margin = 0.0
+    costs = []
+    for rec in records:
+        z = _lqr_closed_loop(az, bz, ez, k_lin, rec, preview)
+        pos_margin = max(pos_margin, float(np.max(np.abs(z @ sel_p.T))))
+        rate_margin = max(rate_margin, float(np.max(np.abs(z @ sel_r.T))))
+        costs.append(float(np.sum(np.einsum("ij,jk,ik->i", z, q_loads, z))))
     design = {
-        "effort_weight": q_e,
+        "effort_weight": 1e-3,
         "rate_weight": q_r,
+        "integral_weight": q_s,
+        "objective": objective,
         "position_margin": pos_margin,
         "rate_margin": rate_margin,
         "linear_cost": costs,
         "preview_samples": preview,
     }
-    return LQGController(plant, k, gain_l, design)
+    return LQGController(plant, k, gain_l, design, integral=True)
 
 
 def make_controller(name: str, config):
@@ -370,7 +391,7 @@ def _ff(config):
 def _lqg(config):
     ctrl = design_lqg(design_config(config))
     # a fresh controller object per call (state is per instance)
-    return LQGController(ctrl.plant, ctrl.K, ctrl.L, ctrl.design)
+    return LQGController(ctrl.plant, ctrl.K, ctrl.L, ctrl.design, integral=True)
 
 
 CONTROLLERS = {
