@@ -478,6 +478,8 @@ def convergence(out: Path, quick: bool) -> list[Check]:
         res = _indicial(mach, 100, r / 100, hi + 0.01)
         sel = (res.s >= lo) & (res.s <= hi)
         derrs.append(max_relative_error(res.cl[sel], ref.lomax_step_lift(res.s[sel], mach)))
+    coarse, fine = (50, 200) if quick else (100, 400)
+    ratio = errs[ns.index(fine)] / errs[ns.index(coarse)]
     checks = [
         # the LE square-root singularity limits the order to 1/2
         Check.of(
@@ -488,12 +490,13 @@ def convergence(out: Path, quick: bool) -> list[Check]:
             abs(order - 0.5),
             0.15,
         ),
+        # a 4x refinement: h^(1/2) gives 0.5
         Check.of(
             "convergence",
-            "cl error ratio n=400/n=100 (fixed U dt/h)",
+            f"cl error ratio n={fine}/n={coarse} (fixed U dt/h)",
             0.5,
-            errs[ns.index(200)] / errs[ns.index(50)] if quick else errs[3] / errs[1],
-            errs[ns.index(200)] / errs[ns.index(50)] if quick else errs[3] / errs[1],
+            ratio,
+            ratio,
             0.6,
         ),
         # the U dt / h ratio matters little between 0.25 and 1
