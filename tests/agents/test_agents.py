@@ -217,3 +217,39 @@ def test_shipped_configs_are_valid(algo):
     assert config.mach == 0.5 and config.actuator == "flap"
     assert 300 <= config.max_episode_steps <= 400
     assert 0.98 <= hyper["gamma"] <= 0.99
+
+
+def test_evaluate_the_committed_reference_policy(tmp_path):
+    """The small committed SAC policy evaluates in one command and alleviates the gust."""
+    import csv
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[2]
+    run = root / "agents" / "reference" / "sac-cs25-60k"
+    out = tmp_path / "eval"
+    proc = subprocess.run(
+        [
+            sys.executable,
+            str(root / "agents" / "evaluate.py"),
+            str(run),
+            "--suite",
+            "smoke",
+            "--out",
+            str(out),
+            "--no-progress",
+            "--no-plots",
+        ],
+        cwd=root,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr
+    rows = [
+        r for r in csv.DictReader(open(out / "results.csv")) if r["controller"] == "sac-cs25-60k"
+    ]
+    assert len(rows) == 2 and all(r["failed"] in ("False", "false", "0") for r in rows)
+    # it reduces the peak lift on both smoke cases (measured about 67 % on average)
+    assert all(float(r["peak_reduction_cl"]) > 0.3 for r in rows)
