@@ -26,12 +26,7 @@ from gustenv.envs.rom_core import RomCore
 from gustenv.envs.scenarios import draw_scenario, scenario_list
 from gustenv.gusts import GustField
 
-__all__ = ["GustAlleviationVectorEnv", "resolve_config"]
-
-
-def resolve_config(config: GustEnvConfig | None, overrides: dict) -> GustEnvConfig:
-    """A config from an optional base and keyword overrides (see ``GustEnvConfig.resolve``)."""
-    return GustEnvConfig.resolve(config, overrides)
+__all__ = ["GustAlleviationVectorEnv"]
 
 
 class GustAlleviationVectorEnv(VectorEnv):
@@ -68,7 +63,7 @@ class GustAlleviationVectorEnv(VectorEnv):
             raise ValueError(f"num_envs must be >= 1, got {num_envs}")
         if render_mode is not None:
             raise ValueError("the vector env does not render; use GustAlleviationEnv")
-        config = resolve_config(config, overrides)
+        config = GustEnvConfig.resolve(config, overrides)
         if config.fidelity != "rom":
             raise ValueError(
                 f"the native vector env runs the reduced-order model: fidelity must be 'rom', "
