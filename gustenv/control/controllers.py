@@ -10,8 +10,10 @@ Stable-Baselines3 signature), for one observation ``(n_obs,)`` or a batch ``(N, 
   gust ``P`` samples ahead to ``M`` samples behind, using the delay the preview buys);
 * :class:`LQGController` - LQR on the ROM state augmented with the actuator state and the
   previewed gust samples (the H2-optimal preview controller of the linear model), with a
-  steady-state Kalman filter on the measured ``c_l`` and ``c_m``; actuator limits are
-  respected by the design weights (:func:`gustenv.control.tuning.design_lqg`).
+  steady-state Kalman filter on the measured ``c_l`` and ``c_m``; the command is the first
+  move of the same LQ problem solved over a receding horizon with the actuator's rate and
+  position limits as constraints (:mod:`gustenv.control.constrained`), which is the linear
+  law wherever the limits are inactive (:func:`gustenv.control.tuning.design_lqg`).
 
 References
 ----------
@@ -206,15 +208,23 @@ class LQGController:
         The design weights and figures (reported).
     integral : bool, optional
         Whether ``K`` includes the lift-integral state (last column).
+    constrained : ConstrainedPreviewLQ or None, optional
+        If given, the command is the first move of the same LQ problem solved over a receding
+        horizon with the actuator limits as constraints
+        (:class:`~gustenv.control.constrained.ConstrainedPreviewLQ`); it equals ``-K z``
+        wherever no limit is active on the horizon. None: the linear law ``-K z``.
     """
 
-    def __init__(self, plant: Plant, gain, filter_gain, design=None, integral=False):
+    def __init__(
+        self, plant: Plant, gain, filter_gain, design=None, integral=False, constrained=None
+    ):
         self.plant = plant
         self.n_act = plant.n_act
         self.K = np.asarray(gain)
         self.L = np.asarray(filter_gain)
         self.design = design or {}
         self.integral = bool(integral)
+        self.constrained = constrained
         self.register = _GustRegister(plant.layout, 0)
         self.reset()
 
@@ -223,6 +233,7 @@ class LQGController:
         self.register.reset()
         self._xpred = None
         self._s = None
+        self._plans: list = []
 
     def predict(self, obs, state=None, episode_start=None, deterministic: bool = True):
         """Action(s) for the observation(s)."""
@@ -246,11 +257,23 @@ class LQGController:
                 self._s = np.zeros(n)
             parts.append(self._s[:, None])
         z = np.concatenate(parts, axis=1)
-        c = -z @ self.K.T
+        if self.constrained is None:
+            c = -z @ self.K.T
+        else:
+            if len(self._plans) != n:
+                self._plans = [None] * n
+            c = np.empty((n, self.n_act))
+            for i in range(n):
+                c[i], self._plans[i] = self.constrained.first_move(z[i], p[i], self._plans[i])
         if self.integral:
             saturated = np.any(np.abs(c) >= pl.limits, axis=1) | np.any(
                 np.abs(pl.layout.rates(o)) > 0.98, axis=1
             )
+            if self.constrained is not None:
+                # the plan's first move at its rate bound: the rate limit is active
+                rho = self.constrained.rho[: self.n_act]
+                first = np.array([plan[: self.n_act] for plan in self._plans])
+                saturated |= np.any(np.abs(first) >= (1.0 - 1e-6) * rho, axis=1)
             self._s = np.where(saturated, self._s, self._s + y[:, 0])
         self._xpred = (
             x @ pl.A.T
@@ -261,7 +284,7 @@ class LQGController:
         return _out(c / pl.limits, single)
 
 
-def augmented_system(plant: Plant, preview: int):
+def augmented_system(plant: Plant, preview: int, persistence: float = 0.0):
     """The augmented linear model of the preview LQR.
 
     Parameters
@@ -270,6 +293,10 @@ def augmented_system(plant: Plant, preview: int):
         The env's linear plant.
     preview : int
         ``P``: gust samples ahead in the register [samples].
+    persistence : float, optional
+        ``phi`` in [0, 1): the model of the gust beyond the preview,
+        ``w_{k+P+1} = phi w_{k+P} + e_k`` (0: a zero-mean unknown; near 1: the gust
+        persists, a first-order Markov model with correlation length ``-dx / ln(phi)``).
 
     Returns
     -------
@@ -293,6 +320,7 @@ def augmented_system(plant: Plant, preview: int):
     bz[ip:iq] = np.diag(1.0 - plant.lag)
     az[iq:ig, ip:iq] = np.eye(na)
     az[ig : ig + ng - 1, ig + 1 : ig + ng] = np.eye(ng - 1)
+    az[ig + ng - 1, ig + ng - 1] = persistence
     ez = np.zeros(nz)
     ez[-1] = 1.0
     cy = np.zeros((2, nz))
@@ -303,7 +331,12 @@ def augmented_system(plant: Plant, preview: int):
     return az, bz, ez, cy
 
 
-def lqr_gain(az, bz, q, r) -> np.ndarray:
-    """Discrete LQR gain ``K = (R + B^T X B)^-1 B^T X A`` from the Riccati solution ``X``."""
+def lqr_gain(az, bz, q, r, return_riccati: bool = False):
+    """Discrete LQR gain ``K = (R + B^T X B)^-1 B^T X A`` from the Riccati solution ``X``.
+
+    Anderson and Moore (1990), Sec. 3.3. Returns ``K`` ``(n_u, n_z)``, and ``X``
+    ``(n_z, n_z)`` too with ``return_riccati=True``.
+    """
     x = sla.solve_discrete_are(az, bz, q, r)
-    return np.linalg.solve(r + bz.T @ x @ bz, bz.T @ x @ az)
+    k = np.linalg.solve(r + bz.T @ x @ bz, bz.T @ x @ az)
+    return (k, x) if return_riccati else k

@@ -5,8 +5,9 @@
 * :func:`tune_pid` - PID gains minimising the mean peak lift over a set of CS-25 1-cos
   tuning gusts (Nelder-Mead on log-gains), with a penalty on actuator-limit hits;
 * :func:`design_feedforward` - least-squares FIR inverse from a broadband gust record;
-* :func:`design_lqg` - preview LQR (+ Kalman filter) whose rate and effort weights are
-  raised until the linear closed loop stays within the actuator limits on the tuning gusts.
+* :func:`design_lqg` - preview LQR (+ Kalman filter), applied as the receding-horizon
+  solution of the same problem with the actuator limits as constraints ("lqg") or as the
+  linear law ("lqg-linear").
 """
 
 from __future__ import annotations
@@ -18,6 +19,7 @@ import numpy as np
 import scipy.linalg as sla
 import scipy.optimize as so
 
+from .constrained import ConstrainedPreviewLQ
 from .controllers import (
     LQGController,
     PIDController,
@@ -256,28 +258,46 @@ def _lqr_closed_loop(az, bz, ez, k, gust: np.ndarray, preview: int) -> np.ndarra
     z[-(preview + 1) :] = padded[: preview + 1]
     for i in range(n):
         out[i] = z
-        z = acl @ z + ez * padded[i + preview + 1]
+        z = acl @ z
+        z[-1] = padded[i + preview + 1]  # the newest sample replaces its prediction
     return out
 
 
 @functools.lru_cache(maxsize=32)
-def design_lqg(config):
-    """Preview LQG with integral action, its weights tuned on the ROM like the PID's gains.
+def design_lqg(config, horizon: int | None = None, gust_correlation: float = 10.0):
+    """Preview LQG with integral action, constrained by the actuator limits on a horizon.
 
     Costs per sample: ``(c_l/0.03)^2 + (c_m/0.25)^2 / 10`` on the loads (the env's reward
     shape, the lift scaled to a fraction of the gust loads), ``1e-3 (p/p_max)^2`` on the
     actuator position, ``1e-2 (rate/rate_max)^2`` on its rate and ``0.1 s^2`` on the lift
     integral ``s`` (integral action removes the slow residual of the finite preview on
-    long gusts). Where the demand exceeds the limits (the shortest gusts need more than
-    the rate limit, the largest at low speed more than the flap travel) the actuator model
-    clips the command, as for every controller, and the integral is frozen; the peak
-    demands of the unconstrained linear loop on the tuning gusts, relative to the limits,
-    are reported in ``design`` together with the PID's tuning objective for comparison.
+    long gusts). Beyond the preview the gust is modelled as first-order Markov,
+    ``w_{k+P+1} = phi w_{k+P} + e_k`` with ``phi = exp(-dx / L)`` (``dx`` the chords per
+    sample, ``L = gust_correlation``): the gust persists rather than dropping to zero.
+
+    The LQR gain ``K`` and the Riccati solution ``X`` of this problem (Anderson and Moore
+    1990, Sec. 3.3; preview as in Tomizuka 1975) define the controller. With ``horizon > 0``
+    the command is the first move of the same problem solved over ``horizon`` samples with
+    the rate and position limits as constraints and ``X`` as terminal cost
+    (:class:`~gustenv.control.constrained.ConstrainedPreviewLQ`; identical to ``-K z``
+    wherever no limit is active): where a short gust needs more than the rate limit, the
+    flap starts earlier instead of lagging behind a clipped linear law. With ``horizon=0``
+    it is the linear law, whose command the actuator clips like every controller's. The
+    integral is frozen while a limit is active (anti-windup). The peak demands of the
+    unconstrained linear loop on the tuning gusts, relative to the limits, and its
+    unconstrained load cost are reported in ``design`` together with the PID's tuning
+    objective for comparison.
 
     Parameters
     ----------
     config : GustEnvConfig
         Env configuration.
+    horizon : int or None, optional
+        Constrained horizon [samples], >= 0; None (default) twice the preview (at least
+        10); 0: the linear LQR law.
+    gust_correlation : float, optional
+        ``L``: correlation length of the gust beyond the preview, >= 0 [chords]; 0 models it
+        as zero-mean white (``phi = 0``).
 
     Returns
     -------
@@ -290,7 +310,17 @@ def design_lqg(config):
     plant = _plant(config)
     offsets = np.rint(plant.layout.preview_offsets).astype(int)
     preview = int(offsets.max()) if offsets.size else 0
-    az, bz, ez, cy = augmented_system(plant, preview)
+    if horizon is None:
+        horizon = max(2 * preview, 10)
+    if int(horizon) != horizon or horizon < 0:
+        raise ValueError(f"horizon must be an integer >= 0 [samples], got {horizon!r}")
+    if not (gust_correlation >= 0.0 and math.isfinite(gust_correlation)):
+        raise ValueError(
+            f"gust_correlation must be finite and >= 0 [chords], got {gust_correlation!r}"
+        )
+    chords_per_sample = plant.T / plant.spc
+    persistence = math.exp(-chords_per_sample / gust_correlation) if gust_correlation > 0 else 0.0
+    az, bz, ez, cy = augmented_system(plant, preview, persistence)
     nz = az.shape[0]
     nx, na = plant.nx, plant.n_act
     ip, iq = nx, nx + na
@@ -328,7 +358,13 @@ def design_lqg(config):
     q[:nz, :nz] = q_loads + 1e-3 * sel_p.T @ sel_p + q_r * sel_r.T @ sel_r
     q[nz, nz] = q_s
     q = 0.5 * (q + q.T) + 1e-12 * np.eye(nz + 1)
-    k = lqr_gain(a2, b2, q, r)
+    k, x_riccati = lqr_gain(a2, b2, q, r, return_riccati=True)
+    constrained = None
+    if horizon:
+        constrained = ConstrainedPreviewLQ(
+            a2, b2, q, r, x_riccati, ip, plant.lag, plant.T, plant.rate_limits, plant.limits,
+            horizon,
+        )
     # the PID's tuning objective on the tuning gusts, for comparison
     run = closed_loop(
         config, gusts, LQGController(plant, k, gain_l, integral=True), steps, plant.model
@@ -354,8 +390,10 @@ def design_lqg(config):
         "rate_margin": rate_margin,
         "linear_cost": costs,
         "preview_samples": preview,
+        "horizon": int(horizon),
+        "gust_persistence": persistence,
     }
-    return LQGController(plant, k, gain_l, design, integral=True)
+    return LQGController(plant, k, gain_l, design, integral=True, constrained=constrained)
 
 
 def make_controller(name: str, config):
@@ -363,7 +401,7 @@ def make_controller(name: str, config):
 
     Parameters
     ----------
-    name : {"zero", "pid", "feedforward", "lqg"}
+    name : {"zero", "pid", "feedforward", "lqg", "lqg-linear"}
         Controller name.
     config : GustEnvConfig
         The env configuration it will run in.
@@ -388,10 +426,12 @@ def _ff(config):
     return PreviewFeedforward(_plant(config), design_feedforward(config), past=20)
 
 
-def _lqg(config):
-    ctrl = design_lqg(design_config(config))
+def _lqg(config, horizon=None):
+    ctrl = design_lqg(design_config(config), horizon)
     # a fresh controller object per call (state is per instance)
-    return LQGController(ctrl.plant, ctrl.K, ctrl.L, ctrl.design, integral=True)
+    return LQGController(
+        ctrl.plant, ctrl.K, ctrl.L, ctrl.design, integral=True, constrained=ctrl.constrained
+    )
 
 
 CONTROLLERS = {
@@ -399,4 +439,5 @@ CONTROLLERS = {
     "pid": _pid,
     "feedforward": _ff,
     "lqg": _lqg,
+    "lqg-linear": functools.partial(_lqg, horizon=0),
 }
