@@ -19,7 +19,8 @@ linear lag ``p_{k+1} = a p_k + (1 - a) c_k`` of the design model the command is
 ``c_k = p_k + d_k / (1 - a)``. Constraints: ``|d_k| <= rate_max T`` (the largest increment
 the actuator can make in a step) and ``|p_{k+1}| <= p_max``. The command that realises a
 planned increment is found through the exact actuator map (lag toward the command at the
-rate limit while the lag would demand more, :func:`gustenv.kinematics.actuator.actuator_step_batch`):
+rate limit while the lag would demand more,
+:func:`gustenv.kinematics.actuator.actuator_step_batch`):
 ``c = p + d / (1 - a)`` while ``|d| <= rate_max tau (1 - a)``, and beyond that the
 command whose rate-limited-then-lagged response moves the actuator by ``d``
 (:func:`command_for_increment`), so that the plan is followed exactly. The quadratic
@@ -47,7 +48,8 @@ __all__ = ["ConstrainedPreviewLQ", "solve_qp", "command_for_increment"]
 def command_for_increment(increment: float, dt: float, rate_limit: float, tau: float) -> float:
     """Command offset ``c - p`` that moves a lagged, rate-limited actuator by ``increment``.
 
-    Inverse of the exact one-step actuator map (:func:`gustenv.kinematics.actuator.actuator_step_batch`):
+    Inverse of the exact one-step actuator map
+    (:func:`gustenv.kinematics.actuator.actuator_step_batch`):
     for ``e = c - p`` and ``tau > 0`` the actuator runs at the rate limit ``r`` while
     ``|e| > r tau`` (for ``t_1 = (|e| - r tau) / r``) and then lags, so a step ``dt`` moves it by
     ``|e| (1 - a)`` if ``|e| <= r tau`` (``a = exp(-dt/tau)``), else by
