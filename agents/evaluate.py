@@ -115,9 +115,17 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         prog="agents/evaluate.py",
         description="Benchmark a trained run (model.zip + vecnormalize.pkl) on a gust suite.",
     )
-    p.add_argument("run", type=Path, help="run folder written by agents/train.py")
+    p.add_argument(
+        "runs",
+        type=Path,
+        nargs="+",
+        metavar="RUN",
+        help="run folder(s) written by agents/train.py (several: one table, grouped by algorithm)",
+    )
     p.add_argument("--suite", choices=list(SUITES), default="cs25-1cos", help="gust suite")
-    p.add_argument("--out", type=Path, default=None, help="report folder (default RUN/benchmark)")
+    p.add_argument(
+        "--out", type=Path, default=None, help="report folder (default RUN/benchmark; one run)"
+    )
     p.add_argument("--compare", action="store_true", help="also run the classical controllers")
     p.add_argument(
         "--controllers",
@@ -133,33 +141,97 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     return p.parse_args(argv)
 
 
-def evaluate(args: argparse.Namespace) -> int:
-    import functools
+def _load_run(run: Path, model: str):
+    """``(algo, resolved config, SB3 controller)`` of a run folder."""
+    from gustenv.benchmark import load_sb3_controller
 
-    import torch
-
-    from gustenv.benchmark import (
-        REFERENCE,
-        format_summary_table,
-        load_sb3_controller,
-        run_suite,
-        write_report,
-    )
-
-    run: Path = args.run
     config_path = run / "config.yaml"
     if not config_path.is_file():
         raise FileNotFoundError(f"{config_path} not found: is {run} a run of agents/train.py?")
     with config_path.open(encoding="utf-8") as handle:
         resolved = yaml.safe_load(handle) or {}
     algo = resolved.get("algo", "ppo")
-    model_path = run / args.model
     vn_path = run / "vecnormalize.pkl"
+    policy = load_sb3_controller(run / model, vn_path if vn_path.is_file() else None, algo)
+    return algo, resolved, policy
+
+
+def _spread(values: list[float], scale: float = 1.0, digits: int = 1) -> str:
+    import math
+
+    import numpy as np
+
+    finite = [v * scale for v in values if math.isfinite(v)]
+    if not finite:
+        return "n/a"
+    if len(finite) == 1:
+        return f"{finite[0]:.{digits}f}"
+    return f"{np.mean(finite):.{digits}f} ± {np.std(finite, ddof=1):.{digits}f}"
+
+
+def format_seed_table(results: list, groups: dict[str, list[str]]) -> str:
+    """Mean ± sample standard deviation over the runs of each group, beside the others.
+
+    Parameters
+    ----------
+    results : list of BenchmarkResult
+        Rows of every controller and run.
+    groups : dict
+        Group label -> the controller names (runs) it averages; controllers in no group
+        (the classical ones) get a row of their own.
+
+    Returns
+    -------
+    str
+        A markdown table: runs, mean peak and RMS ΔC_l reduction [%], mean cost J [-] and
+        cost reduction [%] (each the mean over the suite's cases, then mean ± std over runs),
+        and the best run by mean peak-lift reduction.
+    """
+    from gustenv.benchmark.report import summary_rows
+
+    rows = {r["controller"]: r for r in summary_rows(results)}
+    grouped = {name for names in groups.values() for name in names}
+    table = [
+        "| controller | runs | peak ΔC_l red. [%] | RMS ΔC_l red. [%] | mean cost J [-] "
+        "| cost red. [%] | best run (peak ΔC_l red. [%]) |",
+        "|:---|---:|---:|---:|---:|---:|:---|",
+    ]
+    for name, row in rows.items():
+        if name in grouped:
+            continue
+        table.append(
+            f"| {name} | 1 | {_spread([row['mean_peak_reduction_cl']], 100)} "
+            f"| {_spread([row['mean_rms_reduction_cl']], 100)} "
+            f"| {_spread([row['mean_cost']], 1, 3)} "
+            f"| {_spread([row['mean_cost_reduction']], 100)} | |"
+        )
+    for label, names in groups.items():
+        members = [rows[n] for n in names if n in rows]
+        peaks = [m["mean_peak_reduction_cl"] for m in members]
+        best = members[max(range(len(members)), key=lambda i: peaks[i])]
+        table.append(
+            f"| {label} | {len(members)} | {_spread(peaks, 100)} "
+            f"| {_spread([m['mean_rms_reduction_cl'] for m in members], 100)} "
+            f"| {_spread([m['mean_cost'] for m in members], 1, 3)} "
+            f"| {_spread([m['mean_cost_reduction'] for m in members], 100)} "
+            f"| {best['controller']} ({100 * best['mean_peak_reduction_cl']:.1f}) |"
+        )
+    return "\n".join(table)
+
+
+def evaluate(args: argparse.Namespace) -> int:
+    import functools
+
+    import torch
+
+    from gustenv.benchmark import REFERENCE, format_summary_table, run_suite, write_report
+
+    runs: list[Path] = list(args.runs)
+    if len(runs) > 1 and args.name:
+        raise ValueError("--name labels a single run; several runs are labelled by folder")
+    if len(runs) > 1 and args.out is None:
+        raise ValueError("--out is required with several runs")
     torch.set_num_threads(args.threads)
-    policy = load_sb3_controller(model_path, vn_path if vn_path.is_file() else None, algo)
-    name = args.name or run.resolve().name
-    if name == REFERENCE:
-        raise ValueError(f"--name {REFERENCE!r} is reserved for the reference")
 
     controllers: dict[str, Any] = {}
     if args.compare:
@@ -168,11 +240,26 @@ def evaluate(args: argparse.Namespace) -> int:
         for controller in (n.strip() for n in args.controllers.split(",")):
             if controller:
                 controllers[controller] = functools.partial(make_controller, controller)
-    if name in controllers:
-        raise ValueError(f"--name {name!r} clashes with a classical controller")
-    controllers[name] = policy
-
-    overrides = suite_overrides(resolved.get("env_config", {}))
+    groups: dict[str, list[str]] = {}
+    overrides: dict[str, Any] | None = None
+    algos = []
+    for run in runs:
+        algo, resolved, policy = _load_run(run, args.model)
+        name = args.name or run.resolve().name
+        if name == REFERENCE:
+            raise ValueError(f"--name {REFERENCE!r} is reserved for the reference")
+        if name in controllers:
+            raise ValueError(f"run label {name!r} clashes with another controller or run")
+        controllers[name] = policy
+        groups.setdefault(algo, []).append(name)
+        algos.append(algo)
+        mine = suite_overrides(resolved.get("env_config", {}))
+        if overrides is not None and mine != overrides:
+            raise ValueError(
+                f"{run}: its env settings {mine} differ from the first run's {overrides}; "
+                "evaluate runs of one observation layout together"
+            )
+        overrides = mine
     if overrides:
         print(f"suite cases use the trained env's settings: {overrides}")
     results = run_suite(
@@ -182,17 +269,29 @@ def evaluate(args: argparse.Namespace) -> int:
         fidelity=args.fidelity,
         config_overrides=overrides or None,
     )
-    out: Path = args.out or (run / "benchmark")
+    out: Path = args.out or (runs[0] / "benchmark")
     previous = out / "results.csv"
     merged = merge_results(read_results_csv(previous), results) if previous.is_file() else results
     fidelity = args.fidelity or "rom"
+    label = ", ".join(dict.fromkeys(algos))
     paths = write_report(
         merged,
         out,
         plots=not args.no_plots,
-        title=f"Benchmark {args.suite} ({fidelity}): {name} ({algo})",
+        title=f"Benchmark {args.suite} ({fidelity}): {', '.join(groups)} ({label})",
     )
     print(format_summary_table(results))
+    if len(runs) > 1:
+        seeds = format_seed_table(results, {f"{a} ({len(n)} runs)": n for a, n in groups.items()})
+        seeds_path = out / "seeds.md"
+        seeds_path.write_text(
+            f"# {args.suite} ({fidelity}): mean ± standard deviation over runs\n\n"
+            "Each run's figure is its mean over the suite's cases; the spread is the sample "
+            "standard deviation over the runs of one algorithm.\n\n" + seeds + "\n",
+            encoding="utf-8",
+        )
+        print(seeds)
+        paths["seeds"] = seeds_path
     for path in paths.values():
         print(f"wrote {path}")
     return 0

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import csv
 import importlib.util
+import shutil
 import subprocess
 import sys
 from pathlib import Path
@@ -175,6 +176,28 @@ def test_evaluate_writes_a_row_for_the_model_and_appends(ppo_run, tmp_path):
         r["peak_dcl"] for r in by_controller["again"]
     ]
     assert "ppo-smoke" in (report / "summary.md").read_text()
+
+
+def test_evaluate_several_runs_gives_mean_and_spread(ppo_run, tmp_path, capsys):
+    _, _, out = ppo_run
+    runs = []
+    for label in ("seed-a", "seed-b"):
+        shutil.copytree(out, tmp_path / label)
+        runs.append(str(tmp_path / label))
+    report = tmp_path / "bench"
+    argv = [*runs, "--suite", "smoke", "--out", str(report), "--no-plots", "--no-progress"]
+    assert evaluate.main([*argv, "--compare", "--controllers", "zero"]) == 0
+    table = (report / "seeds.md").read_text()
+    with (report / "results.csv").open() as handle:
+        rows = [r for r in csv.DictReader(handle) if r["controller"] == "seed-a"]
+    mean = 100 * np.mean([float(r["peak_reduction_cl"]) for r in rows])
+    # two copies of one policy: the mean is that policy's, the spread zero
+    assert f"| ppo (2 runs) | 2 | {mean:.1f} ± 0.0 |" in table
+    assert "| zero | 1 | 0.0 |" in table
+    # several runs need --out and cannot share one --name
+    assert evaluate.main([*runs, "--suite", "smoke", "--no-plots"]) == 2
+    assert evaluate.main([*argv, "--name", "x"]) == 2
+    assert "--name labels a single run" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(
