@@ -12,12 +12,12 @@ gustenv/GustAlleviation-v0:
   n_epochs: 10
   gamma: 0.99
   gae_lambda: 0.95
-  learning_rate: !!float 3e-4
+  learning_rate: lin_3e-4  # linear decay to 0: the policy settles instead of drifting late
   clip_range: 0.2
   ent_coef: 0.0
   vf_coef: 0.5
   max_grad_norm: 0.5
-  policy_kwargs: "dict(log_std_init=-1.0, net_arch=dict(pi=[64, 64], vf=[64, 64]))"
+  policy_kwargs: "dict(log_std_init=-2.0, net_arch=dict(pi=[64, 64], vf=[64, 64]))"
   # training episodes of 400 control steps (40 chords) instead of the default ~1200 (1.5 s)
   env_kwargs:
     episode_steps: 400

@@ -32,6 +32,7 @@ def _load(name: str):
 
 train = _load("train")
 evaluate = _load("evaluate")
+plot_curves = _load("plot_curves")
 
 
 def small_config(tmp: Path, algo: str, **extra) -> Path:
@@ -198,6 +199,21 @@ def test_evaluate_several_runs_gives_mean_and_spread(ppo_run, tmp_path, capsys):
     assert evaluate.main([*runs, "--suite", "smoke", "--no-plots"]) == 2
     assert evaluate.main([*argv, "--name", "x"]) == 2
     assert "--name labels a single run" in capsys.readouterr().err
+
+
+def test_plot_curves_writes_figure_and_table(ppo_run, sac_run, tmp_path, capsys):
+    out = tmp_path / "curves.png"
+    argv = [str(ppo_run[2]), str(sac_run[2]), "--out", str(out), "--reference", "zero"]
+    assert plot_curves.main([*argv, "--episodes", "1"]) == 0
+    assert out.is_file() and out.stat().st_size > 1000
+    with out.with_suffix(".csv").open() as handle:
+        rows = list(csv.DictReader(handle))
+    series = {r["series"] for r in rows}
+    assert {"ppo[0]", "sac[0]", "zero"} <= series
+    zero = float(next(r for r in rows if r["series"] == "zero")["mean_validation_return"])
+    assert zero < 0.0  # the open loop pays for the gust
+    assert plot_curves.main([str(tmp_path / "missing")]) == 2
+    assert "not found" in capsys.readouterr().err
 
 
 @pytest.mark.parametrize(

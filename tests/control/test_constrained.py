@@ -25,7 +25,11 @@ def test_command_for_increment_inverts_the_actuator(tau, fraction):
     increment = fraction * rate * dt
     command = p0 + command_for_increment(increment, dt, rate, tau)
     end, _, _ = actuator_step_batch(
-        np.array([[p0]]), np.array([[command]]), dt, np.array([1.0]), np.array([rate]),
+        np.array([[p0]]),
+        np.array([[command]]),
+        dt,
+        np.array([1.0]),
+        np.array([rate]),
         np.array([tau]),
     )
     assert end[0, 0] - p0 == pytest.approx(increment, rel=1e-9, abs=1e-15)
@@ -112,9 +116,12 @@ def test_constrained_lqg_beats_the_clipped_linear_law_on_rate_limited_gusts(conf
 
 @pytest.mark.parametrize(
     "kwargs, match",
-    [({"horizon": -1}, "horizon"), ({"horizon": 2.5}, "horizon"),
-     ({"gust_correlation": -1.0}, "gust_correlation"),
-     ({"gust_correlation": float("nan")}, "gust_correlation")],
+    [
+        ({"horizon": -1}, "horizon"),
+        ({"horizon": 2.5}, "horizon"),
+        ({"gust_correlation": -1.0}, "gust_correlation"),
+        ({"gust_correlation": float("nan")}, "gust_correlation"),
+    ],
 )
 def test_design_lqg_rejects_bad_arguments(config, kwargs, match):
     with pytest.raises(ValueError, match=match):
