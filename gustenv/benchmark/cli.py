@@ -119,12 +119,54 @@ def _cmd_benchmark(args: argparse.Namespace) -> int:
         title=f"Benchmark {args.suite} ({fidelity})",
     )
     print(format_summary_table(results))
+    if any(name.startswith("lqg") for name in controllers):
+        paths["linear_reference"] = _write_linear_reference(cases, results, args.out, paths)
     failed = sum(1 for r in results if r.failed)
     if failed:
         print(f"{failed} run(s) failed; see {paths['summary']}")
     for path in paths.values():
         print(f"wrote {path}")
     return 0
+
+
+def _write_linear_reference(cases, results, out, paths) -> Path:
+    """Per case, the LQG's cost without limits on the linear model, beside the measured ones.
+
+    Writes ``linear_reference.csv`` and appends its mean to ``summary.md``; J_lin is
+    :func:`gustenv.control.tuning.unconstrained_lqg_cost`, the reference cost of the preview
+    LQ law that learned controllers are judged against.
+    """
+    import csv
+
+    import numpy as np
+
+    from gustenv.control.tuning import unconstrained_lqg_cost
+
+    measured = {(r.case, r.controller): r.cost for r in results}
+    names = sorted({r.controller for r in results if r.controller.startswith("lqg")})
+    path = Path(out) / "linear_reference.csv"
+    lin = []
+    with path.open("w", newline="") as handle:
+        writer = csv.writer(handle)
+        writer.writerow(["case", "J_lin_unconstrained [-]"] + [f"J_{n} [-]" for n in names])
+        for case in cases:
+            j = unconstrained_lqg_cost(case.config, case.gust, case.steps)
+            lin.append(j)
+            cells = [f"{measured.get((case.name, n), np.nan):.6g}" for n in names]
+            writer.writerow([case.name, f"{j:.6g}", *cells])
+    means = ", ".join(
+        f"{n} {np.nanmean([measured.get((c.name, n), np.nan) for c in cases]):.4g}" for n in names
+    )
+    text = (
+        "\n## Unconstrained LQG on the linear model\n\n"
+        f"Mean quadratic cost J of the preview LQ law on the linear model without actuator "
+        f"limits (the reference for learned controllers): **{np.mean(lin):.4g}**; measured "
+        f"with the limits: {means}. Per case in `linear_reference.csv`.\n"
+    )
+    with Path(paths["summary"]).open("a", encoding="utf-8") as handle:
+        handle.write(text)
+    print(text.strip())
+    return path
 
 
 def add_benchmark_parser(subparsers) -> argparse.ArgumentParser:

@@ -36,6 +36,7 @@ __all__ = [
     "tune_pid",
     "design_feedforward",
     "design_lqg",
+    "unconstrained_lqg_cost",
     "make_controller",
     "CONTROLLERS",
 ]
@@ -394,6 +395,63 @@ def design_lqg(config, horizon: int | None = None, gust_correlation: float = 10.
         "gust_persistence": persistence,
     }
     return LQGController(plant, k, gain_l, design, integral=True, constrained=constrained)
+
+
+def unconstrained_lqg_cost(config, gust, steps: int) -> float:
+    """Quadratic cost J of the preview LQ law on the linear model, without actuator limits.
+
+    The reference of the issue's benchmark for learned controllers: the LQR law of
+    :func:`design_lqg` (with its integral state, full state knowledge) drives the augmented
+    linear model (ROM + linear actuator lag + gust register, :func:`augmented_system`) through
+    the gust's upwash samples at the leading edge, with no position or rate limit; J is the
+    env's cost on that run (minus the sum of its reward terms, weights ``reward_cl``,
+    ``reward_cm``, ``reward_effort``, ``reward_rate`` of ``config``; see
+    :class:`~gustenv.envs.GustAlleviationEnv`).
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        Env configuration (its weights and flight condition).
+    gust : GustField
+        The gust, timed as the env's reset places it (``config.gust_onset`` ahead).
+    steps : int
+        Control steps [-], >= 1.
+
+    Returns
+    -------
+    float
+        J [-].
+    """
+    from gustenv.envs.gust_alleviation import CL_SCALE, CM_SCALE
+
+    design_cfg = design_config(config)
+    ctrl = design_lqg(design_cfg, 0)
+    plant = ctrl.plant
+    preview = ctrl.design["preview_samples"]
+    az, bz, _, cy = augmented_system(plant, preview, ctrl.design["gust_persistence"])
+    nz, na, nx = az.shape[0], plant.n_act, plant.nx
+    u = config.flight.airspeed
+    xs = u * config.control_dt * np.arange(int(steps) + preview + 1)
+    record = np.asarray(gust.profile(xs), dtype=float) / u
+    z = np.zeros(nz)
+    z[-(preview + 1) :] = record[: preview + 1]
+    s = 0.0
+    cost = 0.0
+    for k in range(int(steps)):
+        c = -ctrl.K @ np.concatenate([z, [s]])
+        cl, cm = cy @ z
+        p = z[nx : nx + na]
+        rate = (p - z[nx + na : nx + 2 * na]) / plant.T
+        cost += (
+            config.reward_cl * (cl / CL_SCALE) ** 2
+            + config.reward_cm * (cm / CM_SCALE) ** 2
+            + config.reward_effort * float(np.sum((p / plant.limits) ** 2))
+            + config.reward_rate * float(np.sum((rate / plant.rate_limits) ** 2))
+        )
+        s += cl
+        z = az @ z + bz @ c
+        z[-1] = record[k + preview + 1]
+    return float(cost)
 
 
 def make_controller(name: str, config):

@@ -126,3 +126,17 @@ def test_constrained_lqg_beats_the_clipped_linear_law_on_rate_limited_gusts(conf
 def test_design_lqg_rejects_bad_arguments(config, kwargs, match):
     with pytest.raises(ValueError, match=match):
         design_lqg(config, **kwargs)
+
+
+def test_unconstrained_cost_is_the_measured_cost_where_no_limit_is_active():
+    """J_lin of the linear model equals the env's J of the LQG where the limits stay inactive."""
+    from gustenv.benchmark import make_suite, run_suite
+    from gustenv.control.tuning import unconstrained_lqg_cost
+
+    case = next(c for c in make_suite("cs25-1cos") if c.gradient == 50.0 and c.config.mach == 0.5)
+    rows = run_suite([case], {"lqg": lambda cfg: make_controller("lqg", cfg)}, progress=False)
+    lqg = next(r for r in rows if r.controller == "lqg")
+    assert not lqg.limit_hit
+    j_lin = unconstrained_lqg_cost(case.config, case.gust, case.steps)
+    assert j_lin == pytest.approx(lqg.cost, rel=1e-3)
+    assert j_lin < 0.1 * next(r for r in rows if r.controller == "uncontrolled").cost
