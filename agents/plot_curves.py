@@ -5,8 +5,9 @@
 deterministic policy on the "validation" gust set at each evaluation) and plots, per algorithm,
 the mean over the runs against the training steps with a band from the worst to the best run.
 The classical controllers of ``--reference`` (default ``pid,lqg``) are run on the same
-validation episodes of the first run's env configuration and drawn as horizontal lines, so that
-the curves can be read against them. The numbers are also written beside the figure as CSV.
+validation episodes (at each Mach number) of the first run's env configuration and drawn as
+horizontal lines, so that the curves can be read against them. The numbers are also written
+beside the figure as CSV.
 """
 
 from __future__ import annotations
@@ -49,30 +50,36 @@ def validation_returns(run: Path, names: list[str], episodes: int) -> dict[str, 
     """Mean return of classical controllers on the run's validation episodes.
 
     The episodes are those of the training script's evaluation: the env of ``run``'s
-    configuration with ``scenario_set="validation"``, scenarios ``0 .. episodes-1``.
+    configuration with ``scenario_set="validation"``, scenarios ``0 .. episodes-1`` at each of
+    its Mach numbers (``mach`` may be a list).
     """
     from gustenv.control import make_controller
     from gustenv.envs import GustAlleviationEnv
 
     with (run / "config.yaml").open(encoding="utf-8") as handle:
-        env_config = (yaml.safe_load(handle) or {}).get("env_config", {})
-    config = build_env_config([(str(run / "config.yaml"), env_config)])
-    config = dataclasses.replace(config, scenario_set="validation")
+        env_config = dict((yaml.safe_load(handle) or {}).get("env_config", {}))
+    machs = env_config.get("mach", 0.5)
+    machs = machs if isinstance(machs, list) else [machs]
+    env_config["mach"] = machs[0]
+    base = build_env_config([(str(run / "config.yaml"), env_config)])
     out = {}
     for name in names:
-        env = GustAlleviationEnv(config)
-        controller = make_controller(name, config)
-        total = 0.0
-        for i in range(episodes):
-            obs, _ = env.reset(seed=i, options={"scenario_index": i})
-            controller.reset()
-            done = False
-            while not done:
-                action, _ = controller.predict(obs, deterministic=True)
-                obs, reward, terminated, truncated, _ = env.step(action)
-                total += reward
-                done = terminated or truncated
-        out[name] = total / episodes
+        total, count = 0.0, 0
+        for mach in machs:
+            config = dataclasses.replace(base, mach=mach, scenario_set="validation")
+            env = GustAlleviationEnv(config)
+            controller = make_controller(name, config)
+            for i in range(episodes):
+                obs, _ = env.reset(seed=i, options={"scenario_index": i})
+                controller.reset()
+                done = False
+                while not done:
+                    action, _ = controller.predict(obs, deterministic=True)
+                    obs, reward, terminated, truncated, _ = env.step(action)
+                    total += reward
+                    done = terminated or truncated
+                count += 1
+        out[name] = total / count
     return out
 
 

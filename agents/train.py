@@ -19,9 +19,12 @@ that name the file and the key (exit code 2).
 
 Training uses :class:`gustenv.envs.sb3.GustAlleviationSB3VecEnv` (scenario set "train") in
 ``VecMonitor`` and ``VecNormalize``; an ``EvalCallback`` scores the deterministic policy on a
-separate single env of the fixed "validation" scenarios (its ``VecNormalize`` statistics are
-synchronised from the training env at each evaluation). Frequencies (``--eval-freq``,
-``--checkpoint-freq``) are in env steps summed over the sub-environments.
+separate env of the fixed "validation" scenarios (its ``VecNormalize`` statistics are
+synchronised from the training env at each evaluation). ``mach`` may be a list in the env file
+(``mach: [0.3, 0.5, 0.7]``): the sub-environments are then split into one block per Mach number,
+and the evaluation env has one sub-environment per Mach number (``--eval-episodes`` each).
+Frequencies (``--eval-freq``, ``--checkpoint-freq``) are in env steps summed over the
+sub-environments.
 
 Outputs in ``--out``: ``model.zip``, ``vecnormalize.pkl`` (if normalising), ``config.yaml`` (the
 resolved settings), ``train_log.csv`` (timesteps, wall time, steps/s, eval mean reward),
@@ -272,6 +275,41 @@ def build_env_config(layers: list[tuple[str, dict[str, Any]]]):
         raise ConfigError(f"{where}: invalid environment setting: {exc}") from None
 
 
+def split_mach_list(
+    layers: list[tuple[str, dict[str, Any]]],
+) -> tuple[list[tuple[str, dict[str, Any]]], list[float] | None]:
+    """Take a list of Mach numbers out of the env layers (the last layer giving ``mach`` wins).
+
+    ``mach: [0.3, 0.5, 0.7]`` trains on several flight conditions: the sub-environments are
+    split into one block per Mach number (:class:`gustenv.envs.sb3.GustAlleviationSB3VecEnv`
+    with ``configs``), and the evaluation runs one sub-environment per Mach number. The
+    returned layers hold the first Mach number (so that they build a valid GustEnvConfig).
+    """
+    machs = None
+    out = []
+    for where, layer in layers:
+        layer = dict(layer)
+        if "mach" in layer:
+            value = layer["mach"]
+            if isinstance(value, list):
+                if not value or not all(
+                    isinstance(m, (int, float)) and not isinstance(m, bool) for m in value
+                ):
+                    raise ConfigError(
+                        f"{where}: mach must be a number or a non-empty list of numbers, "
+                        f"got {value!r}"
+                    )
+                machs = [float(m) for m in value]
+                layer["mach"] = machs[0]
+            else:
+                machs = None
+        out.append((where, layer))
+    if machs:
+        for m in machs:  # each one a valid flight condition
+            build_env_config([*out, ("mach list", {"mach": m})])
+    return out, machs
+
+
 def config_to_dict(config) -> dict[str, Any]:
     """A GustEnvConfig as plain YAML-able data (tuples as lists)."""
 
@@ -409,7 +447,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         "--eval-freq", type=int, default=10_000, help="env steps between evaluations (0: none)"
     )
     p.add_argument(
-        "--eval-episodes", type=int, default=12, help="episodes per evaluation (12: the full set)"
+        "--eval-episodes",
+        type=int,
+        default=12,
+        help="episodes per evaluation and Mach number (12: the full validation set)",
     )
     p.add_argument(
         "--checkpoint-freq",
@@ -456,17 +497,23 @@ def train(args: argparse.Namespace) -> int:
     where = f"{args.config}: {ENV_ID}"
     env_kwargs = dict(hyper.pop("env_kwargs", None) or {})
     env_file = load_env_overrides(args.env_config)
-    config = build_env_config(
+    layers, machs = split_mach_list(
         [(f"{where}: env_kwargs", env_kwargs), (str(args.env_config), env_file)]
     )
+    config = build_env_config(layers)
     if config.scenario_set != "train":
         warnings.warn(
             f"training on scenario_set {config.scenario_set!r}, not 'train'", stacklevel=1
         )
-    eval_config = dataclasses.replace(config, scenario_set="validation")
+    configs = [dataclasses.replace(config, mach=m) for m in machs] if machs else [config]
+    eval_configs = [dataclasses.replace(c, scenario_set="validation") for c in configs]
 
     n_envs = int(args.n_envs or hyper.pop("n_envs", 1))
     hyper.pop("n_envs", None)
+    if n_envs < len(configs):
+        raise ConfigError(
+            f"n_envs must be at least the number of Mach numbers ({len(configs)}), got {n_envs}"
+        )
     file_timesteps = hyper.pop("n_timesteps", None)
     timesteps = int(args.timesteps or file_timesteps or 0)
     if timesteps < 1:
@@ -492,8 +539,8 @@ def train(args: argparse.Namespace) -> int:
 
     torch.set_num_threads(args.threads)
     set_random_seed(args.seed)
-    base = VecMonitor(GustAlleviationSB3VecEnv(n_envs, config))
-    eval_base = VecMonitor(GustAlleviationSB3VecEnv(1, eval_config))
+    base = VecMonitor(GustAlleviationSB3VecEnv(n_envs, configs=configs))
+    eval_base = VecMonitor(GustAlleviationSB3VecEnv(len(eval_configs), configs=eval_configs))
     eval_base.seed(args.seed + 10_000)
     cls = _algo_class(args.algo)
     tb_log = None
@@ -565,7 +612,7 @@ def train(args: argparse.Namespace) -> int:
         callbacks.append(
             EvalCallback(
                 eval_env,
-                n_eval_episodes=args.eval_episodes,
+                n_eval_episodes=args.eval_episodes * len(eval_configs),
                 eval_freq=max(1, args.eval_freq // n_envs),
                 best_model_save_path=str(out),
                 log_path=str(out / "eval"),
@@ -647,11 +694,12 @@ def train(args: argparse.Namespace) -> int:
         if isinstance(policy_kwargs_text, str)
         else policy_kwargs,
         "hyperparameters": resolved_hyper,
-        "env_config": config_to_dict(config),
+        "env_config": config_to_dict(config) | ({"mach": machs} if machs else {}),
         "eval": {
             "scenario_set": "validation",
             "freq": args.eval_freq,
-            "episodes": args.eval_episodes,
+            "episodes": args.eval_episodes * len(eval_configs),
+            "mach": [c.mach for c in eval_configs],
         },
         "checkpoint_freq": args.checkpoint_freq,
         "sources": {"config": str(args.config), "env_config": str(args.env_config or "")},

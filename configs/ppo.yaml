@@ -3,11 +3,11 @@
 # stable_baselines3.PPO. Steps are control steps (0.1 chord each with the default dt and
 # control_period); gamma 0.99 looks about 100 steps = 10 chords ahead, several gust transits.
 gustenv/GustAlleviation-v0:
-  n_envs: 16
+  n_envs: 18              # 6 per Mach number of configs/env/cs25.yaml
   n_timesteps: !!float 1e6
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': True}"
-  n_steps: 256            # per env: 16 x 256 = 4096 transitions per update
+  n_steps: 256            # per env: 18 x 256 = 4608 transitions per update
   batch_size: 256
   n_epochs: 10
   gamma: 0.99

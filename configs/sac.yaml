@@ -2,7 +2,7 @@
 # policy, normalize, policy_kwargs and env_kwargs are passed to stable_baselines3.SAC.
 # Rewards are not normalised (off-policy: the replay buffer would hold stale scales).
 gustenv/GustAlleviation-v0:
-  n_envs: 4
+  n_envs: 6               # 2 per Mach number of configs/env/cs25.yaml
   n_timesteps: !!float 3e5
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': False}"
@@ -13,7 +13,7 @@ gustenv/GustAlleviation-v0:
   tau: 0.02
   gamma: 0.98
   train_freq: 1           # one vector step = n_envs transitions
-  gradient_steps: 2
+  gradient_steps: 3       # per vector step of 6 transitions
   ent_coef: auto
   policy_kwargs: "dict(net_arch=[256, 256])"
   env_kwargs:

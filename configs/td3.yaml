@@ -3,7 +3,7 @@
 # keys besides n_envs, n_timesteps, policy, normalize, policy_kwargs and env_kwargs are passed to
 # stable_baselines3.TD3.
 gustenv/GustAlleviation-v0:
-  n_envs: 4
+  n_envs: 6               # 2 per Mach number of configs/env/cs25.yaml
   n_timesteps: !!float 3e5
   policy: MlpPolicy
   normalize: "{'norm_obs': True, 'norm_reward': False}"
@@ -16,7 +16,7 @@ gustenv/GustAlleviation-v0:
   tau: 0.005
   gamma: 0.98
   train_freq: 1
-  gradient_steps: 2
+  gradient_steps: 3
   policy_kwargs: "dict(net_arch=[256, 256])"
   env_kwargs:
     episode_steps: 400

@@ -2,13 +2,14 @@
 # the nested `gusts:` mapping holds GustDistribution fields). Units as in the dataclasses: SI,
 # degrees only in *_deg fields, distances in chords where the field says so.
 #
-# One flight condition, M = 0.5 at 5000 m ISA (U about 160 m/s) with a 2 m chord: the
-# benchmark's altitude and chord, and the middle Mach number of the "cs25-1cos" suite (which also
-# flies M = 0.3 and 0.7: a policy trained here is extrapolated there).
+# Three flight conditions, M = 0.3, 0.5 and 0.7 at 5000 m ISA (U about 96, 160 and 224 m/s)
+# with a 2 m chord: the Mach numbers, altitude and chord of the "cs25-1cos" suite. A list of
+# Mach numbers is read by agents/train.py (one block of sub-environments per Mach number, each
+# on its own reduced-order model); the observation does not include the Mach number.
 # A trailing-edge flap (hinge at 0.75 c) is the only actuator.
 # 400 control steps of 0.1 chord = 40 chords (80 m, 0.5 s) per training episode: 1-cos gusts up
 # to H of about 37 m pass completely, longer ones partly (the default episode is ~1200 steps).
-mach: 0.5
+mach: [0.3, 0.5, 0.7]
 chord: 2.0
 altitude: 5000.0
 fidelity: rom

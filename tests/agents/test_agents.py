@@ -55,7 +55,7 @@ def small_config(tmp: Path, algo: str, **extra) -> Path:
 def train_args(config: Path, algo: str, out: Path, timesteps: int, *more: str) -> list[str]:
     return [
         "--algo", algo, "--config", str(config), "--env-config", str(ENV_CONFIG),
-        "--timesteps", str(timesteps), "--seed", "3", "--out", str(out), "--n-envs", "2",
+        "--timesteps", str(timesteps), "--seed", "3", "--out", str(out), "--n-envs", "4",
         "--eval-freq", "500", "--eval-episodes", "1", "--checkpoint-freq", "500",
         "--no-progress", *more,
     ]  # fmt: skip
@@ -252,10 +252,29 @@ def test_bad_env_file_names_the_file_and_key(tmp_path, capsys):
 def test_shipped_configs_are_valid(algo):
     hyper = train.load_hyperparameters(CONFIGS / f"{algo}.yaml", algo)
     env = train.load_env_overrides(ENV_CONFIG)
-    config = train.build_env_config([("env_kwargs", hyper.get("env_kwargs") or {}), ("env", env)])
-    assert config.mach == 0.5 and config.actuator == "flap"
+    layers, machs = train.split_mach_list(
+        [("env_kwargs", hyper.get("env_kwargs") or {}), ("env", env)]
+    )
+    config = train.build_env_config(layers)
+    # the Mach numbers of the cs25-1cos suite, one block of sub-environments each
+    assert machs == [0.3, 0.5, 0.7] and config.mach == 0.3 and config.actuator == "flap"
+    assert hyper.get("n_envs", 1) % len(machs) == 0
     assert 300 <= config.max_episode_steps <= 400
     assert 0.98 <= hyper["gamma"] <= 0.99
+
+
+@pytest.mark.parametrize(
+    "value, message",
+    [([], "non-empty list"), (["fast"], "non-empty list"), ([0.5, 1.0], "mach")],
+)
+def test_bad_mach_list_is_a_clear_error(value, message):
+    with pytest.raises(train.ConfigError, match=message):
+        train.split_mach_list([("env", {"mach": value})])
+
+
+def test_a_later_scalar_mach_replaces_a_list():
+    layers, machs = train.split_mach_list([("a", {"mach": [0.3, 0.7]}), ("b", {"mach": 0.6})])
+    assert machs is None and train.build_env_config(layers).mach == 0.6
 
 
 def test_evaluate_the_committed_reference_policy(tmp_path):

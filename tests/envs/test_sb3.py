@@ -200,3 +200,41 @@ def test_sac_runs_past_learning_starts():
     obs = venv.reset()
     action, _ = model.predict(obs, deterministic=True)
     assert action.shape == (1, 1) and np.all(np.isfinite(action))
+
+
+def test_several_configs_split_the_sub_environments_into_blocks():
+    configs = [GustEnvConfig(mach=m, episode_steps=STEPS) for m in (0.3, 0.5, 0.7)]
+    venv = GustAlleviationSB3VecEnv(num_envs=5, configs=configs)
+    assert venv.num_envs == 5
+    assert [c.mach for c in venv.configs] == [0.3, 0.5, 0.7]
+    assert [v.num_envs for v in venv.venvs] == [2, 2, 1]
+    assert venv.get_attr("num_envs") == [2, 2, 2, 2, 1]
+    venv.seed(7)
+    obs = venv.reset()
+    assert obs.shape == (5,) + venv.observation_space.shape
+    # each block is its own native env: the same actions as a lone native env of that
+    # config, seeded alike, give the same loads
+    lone = GustAlleviationVectorEnv(1, configs[2])
+    lone_obs, _ = lone.reset(seed=[7 + 4])
+    np.testing.assert_array_equal(obs[4], lone_obs[0])
+    for actions in random_actions(venv, STEPS + 3, seed=1):
+        obs, rewards, dones, infos = venv.step(actions)
+        lone_next, lone_rewards, term, trunc, _ = lone.step(actions[4:5].astype(np.float64))
+        if term[0] or trunc[0]:
+            assert dones[4] and "terminal_observation" in infos[4]
+            np.testing.assert_array_equal(infos[4]["terminal_observation"], lone_next[0])
+            lone_next, _ = lone.reset(options={"reset_mask": np.array([True])})
+        assert rewards[4] == pytest.approx(lone_rewards[0], rel=1e-6)
+        np.testing.assert_array_equal(obs[4], lone_next[0])
+    assert rewards.shape == (5,) and dones.shape == (5,) and len(infos) == 5
+
+
+def test_several_configs_are_checked():
+    with pytest.raises(ValueError, match="num_envs must be >= len"):
+        GustAlleviationSB3VecEnv(num_envs=1, configs=[GustEnvConfig(), GustEnvConfig(mach=0.7)])
+    with pytest.raises(ValueError, match="same observation"):
+        GustAlleviationSB3VecEnv(
+            num_envs=2, configs=[GustEnvConfig(), GustEnvConfig(preview_distances=(1.0,))]
+        )
+    with pytest.raises(ValueError, match="at least one"):
+        GustAlleviationSB3VecEnv(num_envs=2, configs=[])
