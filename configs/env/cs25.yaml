@@ -16,6 +16,14 @@ fidelity: rom
 actuator: flap
 episode_steps: 400
 preview_distances: [0.5, 1.0, 2.0]   # [chords upstream of the leading edge]
+# Training reward: lift-focused weights. The env's defaults (reward_cm 0.1, reward_effort 0.01)
+# price the flap's pitching moment and travel about as high as the lift itself, so that their
+# optimum leaves a lift residual on long gusts; these weights aim at the benchmark's headline,
+# the lift. The benchmark scores every controller with the default weights (its cost J).
+reward_cl: 1.0
+reward_cm: 0.01
+reward_effort: 0.001
+reward_rate: 0.001
 gusts:
   families: [1cos, sharp, vonkarman]
   random_sign: true

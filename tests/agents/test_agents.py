@@ -278,14 +278,14 @@ def test_a_later_scalar_mach_replaces_a_list():
 
 
 def test_evaluate_the_committed_reference_policy(tmp_path):
-    """The small committed SAC policy evaluates in one command and alleviates the gust."""
+    """The small committed PPO policy evaluates in one command and alleviates the gust."""
     import csv
     import subprocess
     import sys
     from pathlib import Path
 
     root = Path(__file__).resolve().parents[2]
-    run = root / "agents" / "reference" / "sac-cs25-60k"
+    run = root / "agents" / "reference" / "ppo-cs25-1m"
     out = tmp_path / "eval"
     proc = subprocess.run(
         [
@@ -306,8 +306,8 @@ def test_evaluate_the_committed_reference_policy(tmp_path):
     )
     assert proc.returncode == 0, proc.stderr
     rows = [
-        r for r in csv.DictReader(open(out / "results.csv")) if r["controller"] == "sac-cs25-60k"
+        r for r in csv.DictReader(open(out / "results.csv")) if r["controller"] == "ppo-cs25-1m"
     ]
     assert len(rows) == 2 and all(r["failed"] in ("False", "false", "0") for r in rows)
-    # it reduces the peak lift on both smoke cases (measured about 67 % on average)
+    # it reduces the peak lift on both smoke cases (measured 70 % on average)
     assert all(float(r["peak_reduction_cl"]) > 0.3 for r in rows)

@@ -1,27 +1,31 @@
-algo: sac
+algo: ppo
 env_id: gustenv/GustAlleviation-v0
-seed: 1
-timesteps: 60000
-num_timesteps: 60000
-n_envs: 4
+seed: 0
+timesteps: 1000000
+num_timesteps: 1004544
+n_envs: 18
 device: cpu
 policy: MlpPolicy
 normalize:
   norm_obs: true
-  norm_reward: false
-policy_kwargs: dict(net_arch=[256, 256])
+  norm_reward: true
+policy_kwargs: dict(log_std_init=-2.0, net_arch=dict(pi=[64, 64], vf=[64, 64]))
 hyperparameters:
-  learning_rate: 0.0003
-  buffer_size: 300000
-  learning_starts: 5000
+  n_steps: 256
   batch_size: 256
-  tau: 0.02
-  gamma: 0.98
-  train_freq: 1
-  gradient_steps: 2
-  ent_coef: auto
+  n_epochs: 10
+  gamma: 0.99
+  gae_lambda: 0.95
+  learning_rate: lin_3e-4
+  clip_range: 0.2
+  ent_coef: 0.0
+  vf_coef: 0.5
+  max_grad_norm: 0.5
 env_config:
-  mach: 0.5
+  mach:
+  - 0.3
+  - 0.5
+  - 0.7
   chord: 2.0
   altitude: 5000.0
   speed_of_sound: null
@@ -85,23 +89,27 @@ env_config:
   n_taps: 0
   observation_noise: 0.0
   reward_cl: 1.0
-  reward_cm: 0.1
-  reward_effort: 0.01
+  reward_cm: 0.01
+  reward_effort: 0.001
   reward_rate: 0.001
   cl_limit: null
   termination_penalty: 10.0
   report_uncontrolled: false
 eval:
   scenario_set: validation
-  freq: 20000
-  episodes: 12
-checkpoint_freq: 30000
+  freq: 100000
+  episodes: 36
+  mach:
+  - 0.3
+  - 0.5
+  - 0.7
+checkpoint_freq: 50000
 sources:
-  config: configs/sac.yaml
+  config: configs/ppo.yaml
   env_config: configs/env/cs25.yaml
 resumed_from: null
 versions:
   stable_baselines3: 2.9.2
   torch: 2.13.0+cpu
   numpy: 2.4.6
-train_wall_time_s: 412.458
+train_wall_time_s: 311.959
