@@ -62,7 +62,10 @@ def validation_returns(run: Path, names: list[str], episodes: int) -> dict[str, 
     machs = machs if isinstance(machs, list) else [machs]
     env_config["mach"] = machs[0]
     base = build_env_config([(str(run / "config.yaml"), env_config)])
+    from tqdm.auto import tqdm
+
     out = {}
+    bar = tqdm(total=len(names) * len(machs) * episodes, desc="reference episodes", unit="ep")
     for name in names:
         total, count = 0.0, 0
         for mach in machs:
@@ -79,7 +82,9 @@ def validation_returns(run: Path, names: list[str], episodes: int) -> dict[str, 
                     total += reward
                     done = terminated or truncated
                 count += 1
+                bar.update()
         out[name] = total / count
+    bar.close()
     return out
 
 
