@@ -206,6 +206,12 @@ class ConstrainedPreviewLQ:
         Position limits [rad], ``(n_act,)``.
     horizon : int
         ``N``: planned steps [-], >= 1.
+
+    Attributes
+    ----------
+    stats : dict
+        Counters: ``solves`` (calls), ``constrained`` (calls whose unconstrained plan broke a
+        limit, solved as a QP) and ``not_converged`` (QPs stopped at the iteration cap).
     """
 
     def __init__(
@@ -249,7 +255,7 @@ class ConstrainedPreviewLQ:
         self.hess = 0.5 * (hess + hess.T) * 2.0
         self.lin = 2.0 * lin
         self._hinv_lin = np.linalg.solve(self.hess, self.lin)
-        self.sel, self.lam = sel, lam
+        self.sel = sel
         # constraints: |d| <= rho, |p_0 + cumsum d| <= p_max (per actuator)
         eye = np.eye(big_n * m)
         cum = np.kron(np.tril(np.ones((big_n, big_n))), np.eye(m))
@@ -284,8 +290,12 @@ class ConstrainedPreviewLQ:
         m = self.n_act
         p0 = np.clip(p0, -self.pmax[:m], self.pmax[:m])
         h = np.concatenate(
-            [self.rho, self.rho, self.pmax - np.tile(p0, self.horizon),
-             self.pmax + np.tile(p0, self.horizon)]
+            [
+                self.rho,
+                self.rho,
+                self.pmax - np.tile(p0, self.horizon),
+                self.pmax + np.tile(p0, self.horizon),
+            ]
         )
         self.stats["solves"] += 1
         plan = -self._hinv_lin @ z0

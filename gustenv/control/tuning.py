@@ -248,20 +248,35 @@ def design_feedforward(config, past: int = 20, effort: float = 1e-3):
     return taps
 
 
-def _lqr_closed_loop(az, bz, ez, k, gust: np.ndarray, preview: int) -> np.ndarray:
-    """States of the linear preview-LQR loop driven by a gust sequence, ``(K, n_z)``."""
+def _lqr_closed_loop(az, bz, k, gust: np.ndarray, preview: int, last: int = -1) -> np.ndarray:
+    """States of the linear preview-LQR loop driven by a gust sequence, ``(K, n_z)``.
+
+    The gust register ends at state index ``last`` (its newest sample); at each step the
+    newest sample replaces the model's prediction of it.
+    """
     acl = az - bz @ k
     nz = az.shape[0]
+    last = last % nz
     z = np.zeros(nz)
     n = gust.size
     out = np.empty((n, nz))
     padded = np.concatenate([gust, np.zeros(preview + 1)])
-    z[-(preview + 1) :] = padded[: preview + 1]
+    z[last - preview : last + 1] = padded[: preview + 1]
     for i in range(n):
         out[i] = z
         z = acl @ z
-        z[-1] = padded[i + preview + 1]  # the newest sample replaces its prediction
+        z[last] = padded[i + preview + 1]
     return out
+
+
+def _with_integral(az, bz, cy):
+    """The augmented model with the lift integral ``s_{k+1} = s_k + c_l(z_k)`` appended."""
+    nz, na = bz.shape
+    a2 = np.zeros((nz + 1, nz + 1))
+    a2[:nz, :nz] = az
+    a2[nz, :nz] = cy[0]
+    a2[nz, nz] = 1.0
+    return a2, np.vstack([bz, np.zeros((1, na))])
 
 
 @functools.lru_cache(maxsize=32)
@@ -333,12 +348,7 @@ def design_lqg(config, horizon: int | None = None, gust_correlation: float = 10.
     sel_r[:, ip:iq] = np.diag(1.0 / (plant.rate_limits * plant.T))
     sel_r[:, iq : iq + na] = -np.diag(1.0 / (plant.rate_limits * plant.T))
     r = 1e-6 * np.eye(na)
-    # with the integral state s_{k+1} = s_k + c_l(z_k)
-    a2 = np.zeros((nz + 1, nz + 1))
-    a2[:nz, :nz] = az
-    a2[nz, :nz] = cy[0]
-    a2[nz, nz] = 1.0
-    b2 = np.vstack([bz, np.zeros((1, na))])
+    a2, b2 = _with_integral(az, bz, cy)
     # steady-state Kalman filter on the ROM state: process noise through the gust channel
     sigma_y = max(config.observation_noise, 1e-3)
     wn = 1e-2 * np.outer(plant.B_gust, plant.B_gust) + 1e-8 * np.eye(nx)
@@ -363,7 +373,16 @@ def design_lqg(config, horizon: int | None = None, gust_correlation: float = 10.
     constrained = None
     if horizon:
         constrained = ConstrainedPreviewLQ(
-            a2, b2, q, r, x_riccati, ip, plant.lag, plant.T, plant.rate_limits, plant.limits,
+            a2,
+            b2,
+            q,
+            r,
+            x_riccati,
+            ip,
+            plant.lag,
+            plant.T,
+            plant.rate_limits,
+            plant.limits,
             horizon,
         )
     # the PID's tuning objective on the tuning gusts, for comparison
@@ -378,7 +397,7 @@ def design_lqg(config, horizon: int | None = None, gust_correlation: float = 10.
     pos_margin = rate_margin = 0.0
     costs = []
     for rec in records:
-        z = _lqr_closed_loop(az, bz, ez, k_lin, rec, preview)
+        z = _lqr_closed_loop(az, bz, k_lin, rec, preview)
         pos_margin = max(pos_margin, float(np.max(np.abs(z @ sel_p.T))))
         rate_margin = max(rate_margin, float(np.max(np.abs(z @ sel_r.T))))
         costs.append(float(np.sum(np.einsum("ij,jk,ik->i", z, q_loads, z))))
@@ -422,36 +441,25 @@ def unconstrained_lqg_cost(config, gust, steps: int) -> float:
     float
         J [-].
     """
-    from gustenv.envs.gust_alleviation import CL_SCALE, CM_SCALE
+    from gustenv.envs.gust_alleviation import reward_terms
 
-    design_cfg = design_config(config)
-    ctrl = design_lqg(design_cfg, 0)
+    ctrl = design_lqg(design_config(config))  # K is that of every horizon; shares the cache
     plant = ctrl.plant
     preview = ctrl.design["preview_samples"]
     az, bz, _, cy = augmented_system(plant, preview, ctrl.design["gust_persistence"])
+    a2, b2 = _with_integral(az, bz, cy)
     nz, na, nx = az.shape[0], plant.n_act, plant.nx
     u = config.flight.airspeed
     xs = u * config.control_dt * np.arange(int(steps) + preview + 1)
     record = np.asarray(gust.profile(xs), dtype=float) / u
-    z = np.zeros(nz)
-    z[-(preview + 1) :] = record[: preview + 1]
-    s = 0.0
-    cost = 0.0
-    for k in range(int(steps)):
-        c = -ctrl.K @ np.concatenate([z, [s]])
-        cl, cm = cy @ z
-        p = z[nx : nx + na]
-        rate = (p - z[nx + na : nx + 2 * na]) / plant.T
-        cost += (
-            config.reward_cl * (cl / CL_SCALE) ** 2
-            + config.reward_cm * (cm / CM_SCALE) ** 2
-            + config.reward_effort * float(np.sum((p / plant.limits) ** 2))
-            + config.reward_rate * float(np.sum((rate / plant.rate_limits) ** 2))
-        )
-        s += cl
-        z = az @ z + bz @ c
-        z[-1] = record[k + preview + 1]
-    return float(cost)
+    z = _lqr_closed_loop(a2, b2, ctrl.K, record, preview, last=nz - 1)[: int(steps), :nz]
+    loads = z @ cy.T
+    p = z[:, nx : nx + na]
+    rate = (p - z[:, nx + na : nx + 2 * na]) / plant.T
+    terms = reward_terms(
+        config, loads[:, 0], loads[:, 1], p / plant.limits, rate / plant.rate_limits, False
+    )
+    return float(-sum(np.sum(v) for v in terms.values()))
 
 
 def make_controller(name: str, config):

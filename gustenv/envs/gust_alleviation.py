@@ -33,6 +33,7 @@ __all__ = [
     "UPWASH_SCALE",
     "DCP_SCALE",
     "OBS_BOUND",
+    "reward_terms",
 ]
 
 #: observation scale of the lift coefficient: observed value c_l / CL_SCALE [-]
@@ -45,6 +46,38 @@ UPWASH_SCALE = 0.1
 DCP_SCALE = 2.0
 #: bound of the scaled loads, upwash and taps in the observation space [-]
 OBS_BOUND = 10.0
+
+
+def reward_terms(config, cl, cm, positions, rates, terminated):
+    """The env's reward terms (see the Rewards section of :class:`GustAlleviationEnv`).
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        Supplies the weights ``reward_cl``, ``reward_cm``, ``reward_effort``, ``reward_rate``
+        and ``termination_penalty``.
+    cl, cm : float or numpy.ndarray
+        Lift and quarter-chord moment coefficients [-], shape ``(...)``.
+    positions, rates : numpy.ndarray
+        Actuator positions and rates as fractions of their limits [-], ``(..., n_act)``.
+    terminated : bool or numpy.ndarray
+        Whether the step ended the episode by ``cl_limit``, ``(...)``.
+
+    Returns
+    -------
+    dict
+        ``"cl"``, ``"cm"``, ``"effort"``, ``"rate"``, ``"termination"``, each ``(...)``; their
+        sum is the reward.
+    """
+    return {
+        "cl": -config.reward_cl * (cl / CL_SCALE) ** 2,
+        "cm": -config.reward_cm * (cm / CM_SCALE) ** 2,
+        "effort": -config.reward_effort * np.sum(positions * positions, axis=-1),
+        "rate": -config.reward_rate * np.sum(rates * rates, axis=-1),
+        "termination": np.where(terminated, -config.termination_penalty, 0.0),
+    }
+
+
 #: control steps kept for the lift history of the rendering
 _HISTORY = 400
 
@@ -574,16 +607,15 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
 
     # ------------------------------------------------------------------ pieces
     def _reward_terms(self, terminated: bool) -> dict[str, float]:
-        cfg = self.config
-        p = self._positions / self._limits
-        r = self._rates / self._rate_limits
-        return {
-            "cl": -cfg.reward_cl * (self._cl / CL_SCALE) ** 2,
-            "cm": -cfg.reward_cm * (self._cm / CM_SCALE) ** 2,
-            "effort": -cfg.reward_effort * float(p @ p),
-            "rate": -cfg.reward_rate * float(r @ r),
-            "termination": -cfg.termination_penalty if terminated else 0.0,
-        }
+        terms = reward_terms(
+            self.config,
+            self._cl,
+            self._cm,
+            self._positions / self._limits,
+            self._rates / self._rate_limits,
+            terminated,
+        )
+        return {k: float(v) for k, v in terms.items()}
 
     def _observation(self) -> np.ndarray:
         if self._rom:

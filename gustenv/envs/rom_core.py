@@ -71,6 +71,7 @@ class RomCore:
             DCP_SCALE,
             OBS_BOUND,
             UPWASH_SCALE,
+            reward_terms,
         )
         from gustenv.rom import INPUTS, load
 
@@ -114,6 +115,7 @@ class RomCore:
         self._table_len = self.max_steps + int(math.ceil(self._offsets.max())) + 2
         self._sample_distance = self.airspeed * self.control_dt  # [m] per sample
         self.scales = (CL_SCALE, CM_SCALE, UPWASH_SCALE, DCP_SCALE)
+        self._reward = reward_terms
         self.n_taps = config.n_taps
         n_obs = 2 + 2 * n_act + len(config.preview_distances) + config.n_taps
         high = np.full(n_obs, OBS_BOUND)
@@ -248,17 +250,14 @@ class RomCore:
 
     def reward_terms(self, terminated: np.ndarray) -> dict[str, np.ndarray]:
         """Named reward terms, each ``(N,)``; their sum is the reward."""
-        cfg = self.config
-        cl_s, cm_s, _, _ = self.scales
-        p = self.positions / self.position_limits
-        r = self.rates / self.rate_limits
-        return {
-            "cl": -cfg.reward_cl * (self.y[:, 0] / cl_s) ** 2,
-            "cm": -cfg.reward_cm * (self.y[:, 1] / cm_s) ** 2,
-            "effort": -cfg.reward_effort * np.sum(p * p, axis=1),
-            "rate": -cfg.reward_rate * np.sum(r * r, axis=1),
-            "termination": np.where(terminated, -cfg.termination_penalty, 0.0),
-        }
+        return self._reward(
+            self.config,
+            self.y[:, 0],
+            self.y[:, 1],
+            self.positions / self.position_limits,
+            self.rates / self.rate_limits,
+            terminated,
+        )
 
     def end_flags(self) -> tuple[np.ndarray, np.ndarray]:
         """``(terminated, truncated)``, each ``(N,)`` bool."""
