@@ -14,7 +14,7 @@ ENV_ID = "gustenv/GustAlleviation-v0"
 #: the registered ids with their entry points and native vector entry points
 ENV_ENTRY_POINTS = {
     ENV_ID: (
-        "gustenv.envs.gust_alleviation:GustAlleviationEnv",
+        "gustenv.envs.randomization:make_env",
         "gustenv.envs.vector:GustAlleviationVectorEnv",
     ),
     "gustenv/AeroelasticGustAlleviation-v0": (

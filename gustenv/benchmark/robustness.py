@@ -70,6 +70,7 @@ from gustenv.benchmark.suites import (
     episode_duration,
 )
 from gustenv.envs.config import GustDistribution, GustEnvConfig
+from gustenv.envs.observation import SENSOR_NOISE, ObservationChannels, sensor_noise_std
 
 __all__ = [
     "Perturbation",
@@ -109,100 +110,6 @@ __all__ = [
     "write_robustness_report",
     "cli_cases",
 ]
-
-
-# ---------------------------------------------------------------------- observation layout
-@dataclass(frozen=True)
-class ObservationChannels:
-    """Where each measured quantity sits in the env observation, and its scale.
-
-    The layout is that of :class:`~gustenv.envs.GustAlleviationEnv` (its docstring's table):
-    ``c_l``, ``c_m``, the actuator positions and rates, the preview upwash, the pressure taps
-    and, with a ``structure``, the accelerometers, the plunge and the pitch strain.
-
-    Attributes
-    ----------
-    cl, cm, positions, rates, preview, taps, accelerometers, plunge, pitch : slice
-        Entries of each quantity (empty slices where absent).
-    n_obs : int
-        Length of the observation.
-    preview_distances : numpy.ndarray
-        Preview sensor ranges upstream of the leading edge, ``(P,)`` [chords].
-    airspeed : float
-        True airspeed U of the configuration [m/s] (to turn m/s into ``w/U``).
-    semichord : float
-        b = c / 2 [m].
-    high : numpy.ndarray
-        Observation bounds (the env clips to ``[-high, high]``), ``(n_obs,)``.
-    """
-
-    cl: slice
-    cm: slice
-    positions: slice
-    rates: slice
-    preview: slice
-    taps: slice
-    accelerometers: slice
-    plunge: slice
-    pitch: slice
-    n_obs: int
-    preview_distances: np.ndarray
-    airspeed: float
-    semichord: float
-    high: np.ndarray
-
-    @classmethod
-    def from_config(cls, config: GustEnvConfig) -> ObservationChannels:
-        """The layout of the observation of an env of ``config``.
-
-        Parameters
-        ----------
-        config : GustEnvConfig
-            The env configuration.
-
-        Returns
-        -------
-        ObservationChannels
-            The layout.
-        """
-        from gustenv.envs.reward import OBS_BOUND
-
-        n_act = len(config.surfaces)
-        n_prev = len(config.preview_distances)
-        k = 0
-
-        def take(n: int) -> slice:
-            nonlocal k
-            s = slice(k, k + n)
-            k += n
-            return s
-
-        cl, cm = take(1), take(1)
-        positions, rates = take(n_act), take(n_act)
-        preview, taps = take(n_prev), take(config.n_taps)
-        n_acc = len(config.accelerometers) if config.structure is not None else 0
-        accelerometers = take(n_acc)
-        plunge = take(1 if config.structure is not None else 0)
-        pitch = take(1 if config.structure is not None else 0)
-        high = np.full(k, OBS_BOUND, dtype=np.float64)
-        high[positions] = 1.0
-        high[rates] = 1.0
-        return cls(
-            cl=cl,
-            cm=cm,
-            positions=positions,
-            rates=rates,
-            preview=preview,
-            taps=taps,
-            accelerometers=accelerometers,
-            plunge=plunge,
-            pitch=pitch,
-            n_obs=k,
-            preview_distances=np.asarray(config.preview_distances, dtype=np.float64),
-            airspeed=float(config.flight.airspeed),
-            semichord=0.5 * config.chord,
-            high=high,
-        )
 
 
 # ---------------------------------------------------------------------- observation models
@@ -505,14 +412,14 @@ class SensorNoise(Perturbation):
         Pitch strain gauge [rad].
     """
 
-    cl: float = 0.01
-    cm: float = 0.0025
-    position: float = 0.005
-    rate: float = 0.01
-    tap: float = 0.01
-    acceleration: float = 0.01
-    plunge: float = 0.001
-    pitch: float = 0.0002
+    cl: float = SENSOR_NOISE["cl"]
+    cm: float = SENSOR_NOISE["cm"]
+    position: float = SENSOR_NOISE["position"]
+    rate: float = SENSOR_NOISE["rate"]
+    tap: float = SENSOR_NOISE["tap"]
+    acceleration: float = SENSOR_NOISE["acceleration"]
+    plunge: float = SENSOR_NOISE["plunge"]
+    pitch: float = SENSOR_NOISE["pitch"]
 
     def __post_init__(self) -> None:
         for f in ("cl", "cm", "position", "rate", "tap", "acceleration", "plunge", "pitch"):
@@ -534,19 +441,7 @@ class SensorNoise(Perturbation):
 
     def std(self, channels: ObservationChannels) -> np.ndarray:
         """Standard deviation of each observation entry in scaled units, ``(n_obs,)``."""
-        from gustenv.envs.reward import CL_SCALE, CM_SCALE, DCP_SCALE
-        from gustenv.envs.structure import PITCH_SCALE, PLUNGE_SCALE
-
-        std = np.zeros(channels.n_obs)
-        std[channels.cl] = self.cl / CL_SCALE
-        std[channels.cm] = self.cm / CM_SCALE
-        std[channels.positions] = self.position
-        std[channels.rates] = self.rate
-        std[channels.taps] = self.tap / DCP_SCALE
-        std[channels.accelerometers] = self.acceleration  # the scale is one g
-        std[channels.plunge] = self.plunge / PLUNGE_SCALE
-        std[channels.pitch] = self.pitch / PITCH_SCALE
-        return std
+        return sensor_noise_std(channels, **{f: getattr(self, f) for f in SENSOR_NOISE})
 
     def models(self, channels: ObservationChannels) -> list:
         """The error model for a layout."""

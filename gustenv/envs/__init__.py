@@ -3,6 +3,8 @@
 * :class:`GustAlleviationEnv` - the env, registered as ``"gustenv/GustAlleviation-v0"`` by
   :func:`register_envs`;
 * :class:`GustEnvConfig`, :class:`GustDistribution` - its frozen, validated settings;
+* :class:`DomainRandomization`, :class:`DomainRandomizedEnv` - flight condition, sensor noise,
+  delay and actuator drawn per episode (``gymnasium.make(..., randomization=...)``);
 * :mod:`~gustenv.envs.scenarios` - random ("train") and fixed ("validation", "test") gusts;
 * :mod:`~gustenv.envs.render` - matplotlib rendering (imported lazily);
 * :mod:`~gustenv.envs.simulate` - open-loop runs to CSV / PNG and the ``gustenv simulate``
@@ -40,6 +42,8 @@ __all__ = [
     "AeroModel",
     "FullAeroModel",
     "make_aero_model",
+    "DomainRandomization",
+    "DomainRandomizedEnv",
     "ACTUATORS",
     "FIDELITIES",
     "GUST_FAMILIES",
@@ -55,10 +59,11 @@ def register_envs() -> None:
 
     After the call ``gymnasium.make("gustenv/GustAlleviation-v0", **kwargs)`` builds a
     :class:`GustAlleviationEnv`; ``kwargs`` are ``config=GustEnvConfig(...)``, ``render_mode``
-    and single :class:`GustEnvConfig` field overrides. ``"gustenv/AeroelasticGustAlleviation-v0"``
-    and ``"gustenv/FlutterSuppression-v0"`` build the same env on the elastic section
-    (:mod:`gustenv.envs.presets`), their fields overridable the same way; all three have a
-    native vector env (``gymnasium.make_vec(id, num_envs,
+    and single :class:`GustEnvConfig` field overrides (and ``randomization=`` a
+    :class:`DomainRandomization`, which makes it a :class:`DomainRandomizedEnv`).
+    ``"gustenv/AeroelasticGustAlleviation-v0"`` and ``"gustenv/FlutterSuppression-v0"`` build
+    the same env on the elastic section (:mod:`gustenv.envs.presets`), their fields
+    overridable the same way; all three have a native vector env (``gymnasium.make_vec(id, num_envs,
     vectorization_mode="vector_entry_point")``). No ``max_episode_steps`` is registered:
     the env truncates itself at its configured episode length.
     """
@@ -77,6 +82,8 @@ _LAZY = {
     "FullAeroModel": "gustenv.envs.gust_alleviation",
     "GustAlleviationEnv": "gustenv.envs.gust_alleviation",
     "make_aero_model": "gustenv.envs.gust_alleviation",
+    "DomainRandomization": "gustenv.envs.randomization",
+    "DomainRandomizedEnv": "gustenv.envs.randomization",
 }
 
 

@@ -371,6 +371,10 @@ class GustEnvConfig:
         in [0, 64] [-].
     observation_noise : float, optional
         Standard deviation of Gaussian noise added to the scaled observation, >= 0 [-].
+    air_data : bool, optional
+        Append the air data to the observation: the Mach number ``M / 1`` and the dynamic
+        pressure ``q / 10 kPa`` (the last two entries; constant over an episode, they tell a
+        policy trained over several flight conditions which one it flies) [-].
     reward_cl, reward_cm, reward_effort, reward_rate : float, optional
         Weights, >= 0, of the squared scaled lift deviation, moment, actuator positions and
         actuator rates in the reward [-].
@@ -433,6 +437,7 @@ class GustEnvConfig:
     preview_distances: tuple[float, ...] = (0.5, 1.0, 2.0)
     n_taps: int = 0
     observation_noise: float = 0.0
+    air_data: bool = False
     # reward and termination
     reward_cl: float = 1.0
     reward_cm: float = 0.1
@@ -528,6 +533,9 @@ class GustEnvConfig:
         self._check_structure()
         if self.cl_limit is not None:
             s(self, "cl_limit", _positive("cl_limit", self.cl_limit, ""))
+        if not isinstance(self.air_data, (bool, np.bool_)):
+            raise _fail("air_data", "a bool", self.air_data)
+        s(self, "air_data", bool(self.air_data))
         if not isinstance(self.report_uncontrolled, (bool, np.bool_)):
             raise _fail("report_uncontrolled", "a bool", self.report_uncontrolled)
         s(self, "report_uncontrolled", bool(self.report_uncontrolled))

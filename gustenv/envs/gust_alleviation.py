@@ -25,6 +25,7 @@ from gustenv.envs.reward import (
     DCP_SCALE,
     OBS_BOUND,
     UPWASH_SCALE,
+    air_data_values,
     reward_terms,
 )
 from gustenv.envs.rom_core import observation_count
@@ -259,6 +260,8 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
     With a `structure` (the elastic section) the observation ends with the section's sensors:
     vertical accelerometers at the chord stations `accelerometers` (up positive, / 9.80665
     m/s^2), the plunge strain `h / (0.1 b)` and the pitch strain `alpha / 0.02` (bounds ±10).
+    With `air_data` it ends with the air data: the Mach number `M / 1` and the dynamic pressure
+    `q / 10 kPa` (bounds ±10), constant over an episode.
 
     The preview distances are `preview_distances` chords upstream of the leading edge (default
     0.5, 1 and 2); the taps are equally spaced at `x/c = (i + 1/2) / n_taps` (linear
@@ -479,6 +482,7 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             + [f"preview_{d:g}c" for d in config.preview_distances]
             + [f"tap_{t:.3f}" for t in (self._taps if self._taps is not None else [])]
             + (self._struct.observation_names() if self._struct is not None else [])
+            + (["mach", "dynamic_pressure"] if config.air_data else [])
         )
 
         self._renderer = None
@@ -922,6 +926,8 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             values += (np.interp(self._taps, self._x, self._dcp) / DCP_SCALE).tolist()
         if self._struct is not None:
             values += self._struct.observation(self._sq)[0].tolist()
+        if self.config.air_data:
+            values += air_data_values(self.config)
         obs = np.array(values)
         if self.config.observation_noise > 0.0:
             obs = obs + self.config.observation_noise * self.np_random.standard_normal(obs.size)

@@ -157,12 +157,14 @@ def _resolve(preset, config: GustEnvConfig | None, overrides: dict[str, Any]) ->
     return GustEnvConfig.resolve(config, overrides)
 
 
-def make_aeroelastic_env(config: GustEnvConfig | None = None, render_mode=None, **overrides):
+def make_aeroelastic_env(
+    config: GustEnvConfig | None = None, render_mode=None, randomization=None, **overrides
+):
     """``"gustenv/AeroelasticGustAlleviation-v0"``: a :class:`GustAlleviationEnv` on
     :func:`aeroelastic_config` (``overrides`` are its fields; ``config`` replaces it)."""
-    from gustenv.envs.gust_alleviation import GustAlleviationEnv
+    from gustenv.envs.randomization import make_env
 
-    return GustAlleviationEnv(_resolve(aeroelastic_config, config, overrides), render_mode)
+    return make_env(_resolve(aeroelastic_config, config, overrides), render_mode, randomization)
 
 
 def make_aeroelastic_vector_env(num_envs: int = 1, config: GustEnvConfig | None = None, **kw):
@@ -174,13 +176,16 @@ def make_aeroelastic_vector_env(num_envs: int = 1, config: GustEnvConfig | None 
     return GustAlleviationVectorEnv(num_envs, cfg, render_mode)
 
 
-def make_flutter_env(config: GustEnvConfig | None = None, render_mode=None, **overrides):
+def make_flutter_env(
+    config: GustEnvConfig | None = None, render_mode=None, randomization=None, **overrides
+):
     """``"gustenv/FlutterSuppression-v0"``: a :class:`GustAlleviationEnv` on
     :func:`flutter_suppression_config` (``overrides`` are its fields; ``config`` replaces
     it)."""
-    from gustenv.envs.gust_alleviation import GustAlleviationEnv
+    from gustenv.envs.randomization import make_env
 
-    return GustAlleviationEnv(_resolve(flutter_suppression_config, config, overrides), render_mode)
+    cfg = _resolve(flutter_suppression_config, config, overrides)
+    return make_env(cfg, render_mode, randomization)
 
 
 def make_flutter_vector_env(num_envs: int = 1, config: GustEnvConfig | None = None, **kw):

@@ -9,7 +9,17 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["CL_SCALE", "CM_SCALE", "UPWASH_SCALE", "DCP_SCALE", "OBS_BOUND", "reward_terms"]
+__all__ = [
+    "CL_SCALE",
+    "CM_SCALE",
+    "UPWASH_SCALE",
+    "DCP_SCALE",
+    "MACH_SCALE",
+    "DYNAMIC_PRESSURE_SCALE",
+    "OBS_BOUND",
+    "air_data_values",
+    "reward_terms",
+]
 
 #: observation scale of the lift coefficient: observed value c_l / CL_SCALE [-]
 CL_SCALE = 1.0
@@ -19,8 +29,36 @@ CM_SCALE = 0.25
 UPWASH_SCALE = 0.1
 #: observation scale of the pressure taps: dcp / DCP_SCALE [-]
 DCP_SCALE = 2.0
+#: observation scale of the air data's Mach number: M / MACH_SCALE [-]
+MACH_SCALE = 1.0
+#: observation scale of the air data's dynamic pressure: q / DYNAMIC_PRESSURE_SCALE [Pa]
+#: (10 kPa: 0.34 at M = 0.3 and 2.4 at M = 0.8, 5000 m ISA)
+DYNAMIC_PRESSURE_SCALE = 1.0e4
 #: bound of the scaled loads, upwash and taps in the observation space [-]
 OBS_BOUND = 10.0
+
+
+def air_data_values(config) -> list[float]:
+    """The two air-data entries of the observation (``config.air_data``), scaled.
+
+    An air-data computer measures the flight condition from the pitot-static system; the
+    observation carries its Mach number and dynamic pressure, constant over an episode.
+
+    Parameters
+    ----------
+    config : GustEnvConfig
+        Supplies the flight condition (:attr:`~gustenv.envs.GustEnvConfig.flight`).
+
+    Returns
+    -------
+    list of float
+        ``[M / MACH_SCALE, q / DYNAMIC_PRESSURE_SCALE]`` with q = rho U^2 / 2 [Pa] [-].
+    """
+    flight = config.flight
+    return [
+        float(flight.mach) / MACH_SCALE,
+        float(flight.dynamic_pressure) / DYNAMIC_PRESSURE_SCALE,
+    ]
 
 
 def reward_terms(config, cl, cm, positions, rates, terminated, bending=None, torsion=None):

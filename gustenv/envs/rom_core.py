@@ -27,6 +27,7 @@ from gustenv.envs.reward import (
     DCP_SCALE,
     OBS_BOUND,
     UPWASH_SCALE,
+    air_data_values,
     reward_terms,
 )
 from gustenv.envs.structure import StructureView
@@ -79,6 +80,8 @@ def observation_count(config: GustEnvConfig) -> int:
     n = 2 + 2 * n_act + len(config.preview_distances) + config.n_taps
     if config.structure is not None:
         n += len(config.accelerometers) + 2
+    if config.air_data:
+        n += 2
     return n
 
 
@@ -167,6 +170,7 @@ class RomCore:
         # one period more than the episode: the vector env may step once past the end (autoreset)
         self._table_len = (self.max_steps + 1) * q + int(math.ceil(self._offsets.max())) + 2
         self.scales = (CL_SCALE, CM_SCALE, UPWASH_SCALE, DCP_SCALE)
+        self._air_data = np.asarray(air_data_values(config)) if config.air_data else None
         self._reward = reward_terms
         self.n_taps = config.n_taps
         outputs = tuple(model.outputs)
@@ -470,7 +474,11 @@ class RomCore:
             np.divide(self.y[:, self._taps_cols], dcp_s, out=obs[:, k : k + self.n_taps])
             k += self.n_taps
         if self.structure is not None:
-            obs[:, k:] = self.structure.observation(self.structural_quantities())
+            n_struct = len(self.config.accelerometers) + 2
+            obs[:, k : k + n_struct] = self.structure.observation(self.structural_quantities())
+            k += n_struct
+        if self.config.air_data:
+            obs[:, k:] = self._air_data
         noise = self.config.observation_noise
         if noise > 0.0:
             draw = np.ones(self.num_envs, bool) if rows is None else np.asarray(rows, bool)

@@ -30,7 +30,14 @@ import math
 import numpy as np
 
 from gustenv.envs.config import GustEnvConfig
-from gustenv.envs.reward import CL_SCALE, CM_SCALE, DCP_SCALE, OBS_BOUND, UPWASH_SCALE
+from gustenv.envs.reward import (
+    CL_SCALE,
+    CM_SCALE,
+    DCP_SCALE,
+    OBS_BOUND,
+    UPWASH_SCALE,
+    air_data_values,
+)
 from gustenv.envs.rom_core import SURFACE_CHANNELS, observation_count, plant_model
 from gustenv.envs.structure import ACCELERATION_SCALE, PITCH_SCALE, PLUNGE_SCALE, StructureView
 from gustenv.gusts import GustField
@@ -135,6 +142,7 @@ class SingleRomCore:
             -config.termination_penalty,
         )
         self._noise = config.observation_noise
+        self._air_data = air_data_values(config) if config.air_data else None
         self._cl_limit = config.cl_limit
         self.gust: GustField | None = None
         self.x = np.zeros((1, a.shape[0]))
@@ -403,6 +411,8 @@ class SingleRomCore:
             values += [v / ACCELERATION_SCALE for v in sq["acceleration_up"]]
             values.append(sq["plunge"] / (PLUNGE_SCALE * self.structure.semichord))
             values.append(sq["pitch"] / PITCH_SCALE)
+        if self._air_data is not None:
+            values += self._air_data
         noise = self._noise
         if noise > 0.0:  # obs + noise * eps, element by element
             eps = rng.standard_normal(len(values)).tolist()

@@ -75,6 +75,13 @@ class GustAlleviationVectorEnv(VectorEnv):
             raise ValueError(f"num_envs must be >= 1, got {num_envs}")
         if render_mode is not None:
             raise ValueError("the vector env does not render; use GustAlleviationEnv")
+        if overrides.get("randomization") is not None:
+            raise ValueError(
+                "randomization is not supported by the native vector env (its sub-environments "
+                "share one reduced-order model); use gymnasium.make_vec(..., "
+                "vectorization_mode='sync') or SB3's DummyVecEnv of DomainRandomizedEnv"
+            )
+        overrides.pop("randomization", None)
         config = GustEnvConfig.resolve(config, overrides)
         if config.fidelity != "rom":
             raise ValueError(
