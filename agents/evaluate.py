@@ -3,7 +3,7 @@
 Usage::
 
     python agents/evaluate.py runs/NAME --suite cs25-1cos --out DIR [--compare]
-        [--controllers zero,pid,feedforward,lqg] [--fidelity rom|full] [--name LABEL]
+        [--controllers zero,pid,feedforward,lqg,mpc,oracle] [--fidelity rom|full] [--name LABEL]
         [--model model.zip] [--no-plots] [--no-progress]
 
 Loads ``RUN/model.zip`` (algorithm from ``RUN/config.yaml``) and ``RUN/vecnormalize.pkl``
@@ -12,7 +12,17 @@ Loads ``RUN/model.zip`` (algorithm from ``RUN/config.yaml``) and ``RUN/vecnormal
 a run trained with the zoo's ``frame_stack`` sees the same stack of observations) and runs it
 with :func:`gustenv.benchmark.run_suite`: the same cases, uncontrolled reference and metrics as
 ``gustenv benchmark``. ``--compare`` adds the classical controllers
-(:func:`gustenv.control.make_controller`, built per case).
+(:func:`gustenv.control.make_controller`, built per case: by default ``zero, pid, feedforward,
+lqg, mpc``) and the ``oracle`` lower bound (:mod:`gustenv.benchmark.oracle`; its row fails with
+the reason on the cases it does not solve), on the same cases; every row gets the
+``optimality_gap`` against the oracle where it exists, ``oracle.csv`` is written, and
+``protocol.md`` holds the protocol's figures per controller and per algorithm (IQM and 95 %
+bootstrap interval of J, the optimality gap and the peak load reduction over the runs of the
+training seeds pooled; the episodes held without termination).
+
+A run of an elastic task (``AeroelasticGustAlleviation-v0``, ``FlutterSuppression-v0``, its
+``env_id`` in ``config.yaml``) is scored on the elastic suites (``aeroelastic-*``,
+``flutter-*``) only, a run of the clamped airfoil on the others.
 
 The cases get the trained env's observation and actuator settings (preview sensors, pressure
 taps, actuator and its limits, time steps) where these differ from the defaults, so that the
@@ -61,7 +71,15 @@ POLICY_FIELDS = (
     "preview_distances",
     "n_taps",
     "observation_noise",
+    "air_data",
+    "accelerometers",
 )
+#: classical controllers of --compare by default: every design of gustenv.control and the
+#: oracle bound (gustenv.benchmark.oracle; its row fails, with the reason, on cases it does not
+#: solve: those scored after a burn-in and those longer than its step limit)
+COMPARE_DEFAULT = "zero,pid,feedforward,lqg,mpc,oracle"
+#: suites of the elastic section (a policy of an elastic task is scored on these only)
+ELASTIC_SUITE_PREFIXES = ("aeroelastic", "flutter")
 
 
 def suite_overrides(env_config: dict[str, Any]) -> dict[str, Any]:
@@ -167,11 +185,16 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument(
         "--out", type=Path, default=None, help="report folder (default RUN/benchmark; one run)"
     )
-    p.add_argument("--compare", action="store_true", help="also run the classical controllers")
+    p.add_argument(
+        "--compare",
+        action="store_true",
+        help="also run the classical controllers and the oracle bound on the same cases",
+    )
     p.add_argument(
         "--controllers",
-        default="zero,pid,feedforward,lqg",
-        help=f"comma-separated classical controllers of --compare, from {', '.join(CONTROLLERS)}",
+        default=COMPARE_DEFAULT,
+        help="comma-separated classical controllers of --compare, from "
+        f"{', '.join((*CONTROLLERS, 'oracle'))}",
     )
     p.add_argument(
         "--fidelity",
@@ -185,11 +208,10 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
     p.add_argument("--no-plots", action="store_true", help="tables only")
     p.add_argument("--no-progress", action="store_true", help="no progress bar")
     args = p.parse_args(argv)
-    unknown = [
-        n for n in (c.strip() for c in args.controllers.split(",")) if n and n not in CONTROLLERS
-    ]
+    known = (*CONTROLLERS, "oracle")
+    unknown = [n for n in (c.strip() for c in args.controllers.split(",")) if n and n not in known]
     if unknown:
-        p.error(f"unknown controller(s) {unknown}; choose from {', '.join(CONTROLLERS)}")
+        p.error(f"unknown controller(s) {unknown}; choose from {', '.join(known)}")
     return args
 
 
@@ -292,10 +314,13 @@ def evaluate(args: argparse.Namespace) -> int:
 
     controllers: dict[str, Any] = {}
     if args.compare:
+        from gustenv.benchmark.oracle import ORACLE, oracle_factory
         from gustenv.control import make_controller
 
         for controller in (n.strip() for n in args.controllers.split(",")):
-            if controller:
+            if controller == ORACLE:
+                controllers[controller] = oracle_factory
+            elif controller:
                 controllers[controller] = functools.partial(make_controller, controller)
     groups: dict[str, list[str]] = {}
     overrides: dict[str, Any] | None = None
@@ -306,6 +331,16 @@ def evaluate(args: argparse.Namespace) -> int:
             raise ValueError(f"--name {REFERENCE!r} is reserved for the reference")
         if name in controllers:
             raise ValueError(f"run label {name!r} clashes with another controller or run")
+        elastic_run = resolved.get("env_id", "gustenv/GustAlleviation-v0") != (
+            "gustenv/GustAlleviation-v0"
+        )
+        if elastic_run != args.suite.startswith(ELASTIC_SUITE_PREFIXES):
+            raise ValueError(
+                f"{run} was trained on {resolved.get('env_id', 'gustenv/GustAlleviation-v0')}; "
+                f"suite {args.suite!r} is "
+                f"{'of the elastic section' if not elastic_run else 'of the clamped airfoil'}: "
+                "its observation differs"
+            )
         controllers[name] = policy
         groups.setdefault(algo, []).append(name)
         mine = suite_overrides(resolved.get("env_config", {}))
@@ -382,9 +417,99 @@ def evaluate(args: argparse.Namespace) -> int:
         )
         print(seeds)
         paths["seeds"] = seeds_path
+    if any(r.controller == "oracle" for r in merged):
+        from gustenv.benchmark.oracle import format_oracle_markdown, write_oracle_csv
+
+        paths["oracle"] = write_oracle_csv(merged, out / "oracle.csv")
+        text = format_oracle_markdown(merged)
+        with Path(paths["summary"]).open("a", encoding="utf-8") as handle:
+            handle.write("\n" + text)
+    protocol = format_protocol_table(merged, all_groups)
+    protocol_path = out / "protocol.md"
+    protocol_path.write_text(
+        f"# {args.suite} ({fidelity}): the protocol's figures per controller\n\n"
+        + PROTOCOL_NOTE
+        + "\n\n"
+        + protocol
+        + "\n",
+        encoding="utf-8",
+    )
+    print(protocol)
+    paths["protocol"] = protocol_path
     for path in paths.values():
         print(f"wrote {path}")
     return 0
+
+
+#: the explanation above the table of :func:`format_protocol_table`
+PROTOCOL_NOTE = (
+    "Interquartile mean (IQM) and 95 % BCa bootstrap confidence interval (2000 resamples, "
+    "seed 0) over every (case, run) of a controller: the training seeds of one algorithm are "
+    "pooled. J is the benchmark cost (the env's default weights; lower is better), the "
+    "optimality gap J / J_oracle - 1 on the cases with an oracle row, the peak reduction of the "
+    "headline load against the open loop (c_l on the clamped airfoil, the bending load on the "
+    "elastic section), and held the episodes flown to the end without termination (the "
+    "structure's limits). A classical controller has one run per case."
+)
+
+
+def format_protocol_table(results: list, groups: dict[str, list[str]]) -> str:
+    """IQM [95 % CI] of J, optimality gap and peak load reduction; episodes held.
+
+    Parameters
+    ----------
+    results : list of BenchmarkResult
+        Rows of every controller and run (the reference row is left out).
+    groups : dict
+        Algorithm -> its runs' controller names (pooled into one row); every other controller
+        gets its own row.
+
+    Returns
+    -------
+    str
+        A markdown table, one row per classical controller and per algorithm.
+    """
+    import math
+
+    from gustenv.benchmark import REFERENCE
+    from gustenv.benchmark.statistics import iqm_ci
+
+    grouped = {n for names in groups.values() for n in names}
+    order = []
+    for r in results:
+        if r.controller != REFERENCE and r.controller not in grouped and r.controller not in order:
+            order.append(r.controller)
+    rows_of = {name: [name] for name in order}
+    rows_of.update({f"{algo} ({len(names)} runs)": names for algo, names in groups.items()})
+    elastic = any(math.isfinite(r.peak_bending) for r in results)
+    load = "bending" if elastic else "ΔC_l"
+    table = [
+        f"| controller | runs | IQM J [95 % CI] | IQM optimality gap [%] [95 % CI] "
+        f"| IQM peak {load} red. [%] [95 % CI] | held |",
+        "|:---|---:|---:|---:|---:|---:|",
+    ]
+
+    def estimate(values, scale=1.0):
+        finite = [v for v in values if math.isfinite(v)]
+        if not finite:
+            return "n/a"
+        if len(finite) == 1:
+            return f"{finite[0] * scale:.4g}"
+        return iqm_ci(finite).format(scale, 3)
+
+    for label, names in rows_of.items():
+        rows = [r for r in results if r.controller in names and not r.failed]
+        if not rows:
+            table.append(f"| {label} | 0 | failed | | | |")
+            continue
+        peak = [r.peak_reduction_bending if elastic else r.peak_reduction_cl for r in rows]
+        held = sum(1 for r in rows if not r.terminated)
+        table.append(
+            f"| {label} | {len(rows)} | {estimate([r.cost for r in rows])} "
+            f"| {estimate([r.optimality_gap for r in rows], 100.0)} "
+            f"| {estimate(peak, 100.0)} | {held}/{len(rows)} |"
+        )
+    return "\n".join(table)
 
 
 def main(argv: list[str] | None = None) -> int:

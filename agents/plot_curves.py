@@ -23,7 +23,7 @@ import yaml
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
-from train import build_env_config  # noqa: E402  (sibling script)
+from train import ENV_ID, build_env_config  # noqa: E402  (sibling script)
 
 
 def read_log(run: Path) -> tuple[str, np.ndarray, np.ndarray]:
@@ -73,11 +73,14 @@ def validation_returns(run: Path, names: list[str], episodes: int) -> dict[str, 
     from gustenv.envs import GustAlleviationEnv
 
     with (run / "config.yaml").open(encoding="utf-8") as handle:
-        env_config = dict((yaml.safe_load(handle) or {}).get("env_config", {}))
+        resolved = yaml.safe_load(handle) or {}
+    env_config = dict(resolved.get("env_config", {}))
     machs = env_config.get("mach", 0.5)
     machs = machs if isinstance(machs, list) else [machs]
     env_config["mach"] = machs[0]
-    base = build_env_config([(str(run / "config.yaml"), env_config)])
+    base = build_env_config(
+        [(str(run / "config.yaml"), env_config)], resolved.get("env_id", ENV_ID)
+    )
     from tqdm.auto import tqdm
 
     out = {}

@@ -92,6 +92,16 @@ import numpy as np
 import yaml
 
 ENV_ID = "gustenv/GustAlleviation-v0"
+#: the env ids a hyperparameter file may be keyed by (the clamped airfoil and the two elastic
+#: tasks, gustenv.envs.presets); the file's one top-level key says which env is trained
+ENV_IDS = (
+    ENV_ID,
+    "gustenv/AeroelasticGustAlleviation-v0",
+    "gustenv/FlutterSuppression-v0",
+)
+#: key of the env file that is not a GustEnvConfig field: per-episode domain randomisation
+#: (gustenv.envs.DomainRandomization fields)
+RANDOMIZATION_KEY = "randomization"
 #: "recurrentppo" is sb3-contrib's RecurrentPPO (LSTM policy; the zoo calls it ppo_lstm)
 ALGORITHMS = ("ppo", "sac", "td3", "a2c", "ddpg", "recurrentppo")
 OFF_POLICY = ("sac", "td3", "ddpg")
@@ -390,23 +400,18 @@ def load_hyperparameters(path: Path, algo: str) -> dict[str, Any]:
         For a missing env id, an unknown key or a value of the wrong type.
     """
     data = _load_yaml(path)
-    if not isinstance(data, dict) or ENV_ID not in data:
-        keys = list(data) if isinstance(data, dict) else type(data).__name__
-        raise ConfigError(f"{path}: expected the top-level key {ENV_ID!r}, got {keys}")
-    extra = sorted(set(data) - {ENV_ID})
-    if extra:
-        raise ConfigError(f"{path}: unknown top-level key(s) {extra}; only {ENV_ID!r} is read")
-    hyper = data[ENV_ID]
+    env_id = hyperparameter_env_id(path, data)
+    hyper = data[env_id]
     if not isinstance(hyper, dict):
-        raise ConfigError(f"{path}: {ENV_ID!r} must map to a dict of settings, got {hyper!r}")
+        raise ConfigError(f"{path}: {env_id!r} must map to a dict of settings, got {hyper!r}")
     allowed = (_constructor_keys(_algo_class(algo)) - set(RESERVED_KEYS)) | set(SPECIAL_KEYS)
     for key in hyper:
         if key not in allowed:
             raise ConfigError(
-                f"{path}: unknown key {key!r} under {ENV_ID!r} for {algo.upper()}; "
+                f"{path}: unknown key {key!r} under {env_id!r} for {algo.upper()}; "
                 f"allowed: {sorted(allowed)}"
             )
-    where = f"{path}: {ENV_ID}"
+    where = f"{path}: {env_id}"
     for key in ("n_envs", "n_timesteps", "frame_stack"):
         if key in hyper:
             value = hyper[key]
@@ -426,6 +431,25 @@ def load_hyperparameters(path: Path, algo: str) -> dict[str, Any]:
     parse_normalize(hyper.get("normalize", False), where)
     parse_policy_kwargs(hyper.get("policy_kwargs"), where)
     return check_hyperparameters(hyper, where)
+
+
+def hyperparameter_env_id(path: Path, data: Any = None) -> str:
+    """The env id that keys a hyperparameter file (its one top-level key, from :data:`ENV_IDS`).
+
+    Raises
+    ------
+    ConfigError
+        If the file has not exactly one top-level key or it is not a known env id.
+    """
+    if data is None:
+        data = _load_yaml(path)
+    keys = list(data) if isinstance(data, dict) else type(data).__name__
+    if not isinstance(data, dict) or len(data) != 1 or next(iter(data)) not in ENV_IDS:
+        raise ConfigError(
+            f"{path}: expected the top-level key to be one env id from {list(ENV_IDS)}, "
+            f"got {keys}"
+        )
+    return next(iter(data))
 
 
 def _tuples(value: Any) -> Any:
@@ -451,6 +475,14 @@ def check_env_keys(data: dict[str, Any], where: str) -> None:
 
     env_fields = GustEnvConfig.field_names()
     for key in data:
+        if key == RANDOMIZATION_KEY:
+            from gustenv.envs.randomization import DomainRandomization
+
+            try:
+                DomainRandomization.from_dict(data[key] or {})
+            except ValueError as exc:
+                raise ConfigError(f"{where}: {RANDOMIZATION_KEY}: {exc}") from None
+            continue
         if key not in env_fields:
             raise ConfigError(
                 f"{where}: unknown key {key!r}; GustEnvConfig fields are {list(env_fields)}"
@@ -467,29 +499,87 @@ def check_env_keys(data: dict[str, Any], where: str) -> None:
                 )
 
 
-def build_env_config(layers: list[tuple[str, dict[str, Any]]]):
-    """A GustEnvConfig from override layers (later layers win; ``gusts`` merged per field)."""
-    from gustenv.envs.config import GustDistribution, GustEnvConfig
+def build_env_config(layers: list[tuple[str, dict[str, Any]]], env_id: str = ENV_ID):
+    """A GustEnvConfig from override layers (later layers win; ``gusts`` merged per field).
+
+    The base is the env id's own configuration: the defaults for :data:`ENV_ID`, the presets
+    of :mod:`gustenv.envs.presets` (the reference section, its flight condition and reward)
+    for the elastic tasks; the ``randomization`` key is not a field and is left out
+    (:func:`build_randomization`).
+    """
+    from gustenv.envs.config import GustEnvConfig
 
     settings: dict[str, Any] = {}
     gusts: dict[str, Any] = {}
     for where, layer in layers:
         check_env_keys(layer, where)
         for key, value in layer.items():
+            if key == RANDOMIZATION_KEY:
+                continue
             if key == "gusts":
                 gusts.update(value or {})
+            elif key == "structure" and isinstance(value, dict):
+                # a section written by config_to_dict (config.yaml of a run)
+                from gustenv.aeroelastic.section import TypicalSection
+
+                settings[key] = TypicalSection(**value)
             else:
                 settings[key] = _tuples(value)
+    # the two episode lengths are alternatives: the one given replaces the preset's other
+    if "episode_steps" in settings and "episode_duration" not in settings:
+        settings["episode_duration"] = None
+    if "episode_duration" in settings and "episode_steps" not in settings:
+        settings["episode_steps"] = None
     where = " + ".join(w for w, layer in layers if layer) or "defaults"
+    preset = _preset(env_id)
     try:
-        distribution = GustDistribution(**{k: _tuples(v) for k, v in gusts.items()})
-        return GustEnvConfig(gusts=distribution, **settings)
+        if gusts:
+            base = preset(**settings)
+            settings["gusts"] = dataclasses.replace(
+                base.gusts, **{k: _tuples(v) for k, v in gusts.items()}
+            )
+        config = preset(**settings)
+        assert isinstance(config, GustEnvConfig)
+        return config
     except (TypeError, ValueError) as exc:
         raise ConfigError(f"{where}: invalid environment setting: {exc}") from None
 
 
+def _preset(env_id: str):
+    from gustenv.envs.config import GustEnvConfig
+    from gustenv.envs.presets import aeroelastic_config, flutter_suppression_config
+
+    if env_id not in ENV_IDS:
+        raise ConfigError(f"env id must be one of {list(ENV_IDS)}, got {env_id!r}")
+    return {
+        ENV_IDS[0]: lambda **kw: GustEnvConfig.resolve(None, kw),
+        ENV_IDS[1]: aeroelastic_config,
+        ENV_IDS[2]: flutter_suppression_config,
+    }[env_id]
+
+
+def build_randomization(layers: list[tuple[str, dict[str, Any]]]):
+    """The :class:`~gustenv.envs.DomainRandomization` of the env layers (the last one's), or None.
+
+    Raises
+    ------
+    ConfigError
+        For an unknown field or a bad value (the layer named).
+    """
+    from gustenv.envs.randomization import DomainRandomization
+
+    found = None
+    for where, layer in layers:
+        if RANDOMIZATION_KEY in layer:
+            try:
+                found = DomainRandomization.from_dict(layer[RANDOMIZATION_KEY] or {})
+            except ValueError as exc:
+                raise ConfigError(f"{where}: {RANDOMIZATION_KEY}: {exc}") from None
+    return found
+
+
 def split_mach_list(
-    layers: list[tuple[str, dict[str, Any]]],
+    layers: list[tuple[str, dict[str, Any]]], env_id: str = ENV_ID
 ) -> tuple[list[tuple[str, dict[str, Any]]], list[float] | None]:
     """Take a list of Mach numbers out of the env layers (the last layer giving ``mach`` wins).
 
@@ -519,7 +609,7 @@ def split_mach_list(
         out.append((where, layer))
     if machs:
         for m in machs:  # each one a valid flight condition
-            build_env_config([*out, ("mach list", {"mach": m})])
+            build_env_config([*out, ("mach list", {"mach": m})], env_id)
     return out, machs
 
 
@@ -1087,7 +1177,7 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
     p = argparse.ArgumentParser(
         prog="agents/train.py",
-        description="Train a Stable-Baselines3 agent on gustenv/GustAlleviation-v0.",
+        description="Train a Stable-Baselines3 agent on a gustenv env (the config file's env id).",
         formatter_class=HelpFormatter,
     )
     p.add_argument("--algo", required=True, choices=ALGORITHMS, help="SB3 algorithm")
@@ -1161,11 +1251,12 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
 
 # ---------------------------------------------------------------------- main
 def _resolved(args, *, timesteps, n_envs, policy, normalize, policy_kwargs, hyper, config, machs,
-              eval_configs, versions) -> dict[str, Any]:  # fmt: skip
+              eval_configs, versions, env_id=ENV_ID,
+              randomization=None) -> dict[str, Any]:  # fmt: skip
     """The run's settings as written to config.yaml (status and counters are set by the caller)."""
     return {
         "algo": args.algo,
-        "env_id": ENV_ID,
+        "env_id": env_id,
         "seed": args.seed,
         "timesteps": timesteps,
         "num_timesteps": 0,
@@ -1176,7 +1267,9 @@ def _resolved(args, *, timesteps, n_envs, policy, normalize, policy_kwargs, hype
         "normalize": normalize,
         "policy_kwargs": policy_kwargs,
         "hyperparameters": hyper,
-        "env_config": config_to_dict(config) | ({"mach": machs} if machs else {}),
+        "env_config": config_to_dict(config)
+        | ({"mach": machs} if machs else {})
+        | ({RANDOMIZATION_KEY: randomization.to_dict()} if randomization is not None else {}),
         "eval": {
             "scenario_set": "validation",
             "freq": args.eval_freq,
@@ -1287,13 +1380,17 @@ def train(args: argparse.Namespace) -> int:
     from gustenv.envs.sb3 import GustAlleviationSB3VecEnv
 
     hyper = load_hyperparameters(args.config, args.algo)
-    where = f"{args.config}: {ENV_ID}"
+    env_id = hyperparameter_env_id(args.config)
+    where = f"{args.config}: {env_id}"
     env_kwargs = dict(hyper.pop("env_kwargs", None) or {})
     env_file = load_env_overrides(args.env_config)
     layers, machs = split_mach_list(
-        [(f"{where}: env_kwargs", env_kwargs), (str(args.env_config), env_file)]
+        [(f"{where}: env_kwargs", env_kwargs), (str(args.env_config), env_file)], env_id
     )
-    config = build_env_config(layers)
+    config = build_env_config(layers, env_id)
+    randomization = build_randomization(layers)
+    if randomization is not None:
+        randomization.check(config)
     if config.scenario_set != "train":
         warnings.warn(
             f"training on scenario_set {config.scenario_set!r}, not 'train'", stacklevel=1
@@ -1334,6 +1431,8 @@ def train(args: argparse.Namespace) -> int:
         config=config,
         machs=machs,
         eval_configs=eval_configs,
+        env_id=env_id,
+        randomization=randomization,
         versions={
             "stable_baselines3": str(stable_baselines3.__version__),
             "torch": str(torch.__version__),
@@ -1347,7 +1446,18 @@ def train(args: argparse.Namespace) -> int:
 
     torch.set_num_threads(args.threads)
     set_random_seed(args.seed)
-    base = VecMonitor(GustAlleviationSB3VecEnv(n_envs, configs=configs))
+    if randomization is None:
+        base = VecMonitor(GustAlleviationSB3VecEnv(n_envs, configs=configs))
+    else:  # one DomainRandomizedEnv per sub-environment (the native vector env shares a ROM)
+        from stable_baselines3.common.vec_env import DummyVecEnv
+
+        from gustenv.envs.randomization import DomainRandomizedEnv
+
+        def one(cfg):
+            return lambda: DomainRandomizedEnv(cfg, randomization)
+
+        base = VecMonitor(DummyVecEnv([one(configs[i % len(configs)]) for i in range(n_envs)]))
+        base.seed(args.seed)
     eval_base = VecMonitor(GustAlleviationSB3VecEnv(len(eval_configs), configs=eval_configs))
     eval_base.seed(args.seed + 10_000)
     cls = _algo_class(args.algo)

@@ -47,6 +47,12 @@ The suites (name, number of cases, cases):
     the elastic section at 1.05, 1.1 and 1.2 times its flutter speed (M = 0.63, 0.66, 0.72) in
     light turbulence (sigma_w = 0.03 U_sigma, seed 321), 3 s, the limits ``|h| = 0.3 m`` and
     ``|alpha| = 5 deg`` of ``FlutterSuppression-v0``
+``aeroelastic-smoke`` (1)
+    the elastic section, 1-cos H = 20 m at M = 0.5, 10 chords of decay (tests, the committed
+    reference policy of ``AeroelasticGustAlleviation-v0``)
+``flutter-smoke`` (1)
+    the elastic section at 1.1 U_F in the turbulence of ``flutter-suppression``, 0.5 s (tests,
+    the committed reference policy of ``FlutterSuppression-v0``)
 ``robustness`` (79)
     base cases x named perturbations (off-design Mach, fixed and rescheduled designs, sensor
     noise, LIDAR errors, delays, a degraded actuator, model mismatch), clamped and elastic
@@ -102,6 +108,8 @@ __all__ = [
     "aeroelastic_von_karman_suite",
     "flutter_suppression_suite",
     "robustness_suite",
+    "aeroelastic_smoke_suite",
+    "flutter_smoke_suite",
     "AEROELASTIC_CS25_MACHS",
     "AEROELASTIC_TURBULENCE_SEEDS",
     "FLUTTER_SPEED_FACTORS",
@@ -195,6 +203,13 @@ FLUTTER_SPEED_FACTORS = (1.05, 1.1, 1.2)
 FLUTTER_TURBULENCE_FRACTION = 0.03
 FLUTTER_TURBULENCE_SEED = 321
 FLUTTER_DURATION = 3.0
+#: the elastic smoke cases: 1-cos gradient [m], Mach number [-], decay [chords]; the flutter
+#: smoke case's speed factor [-] and episode [s]
+AEROELASTIC_SMOKE_GRADIENT = 20.0
+AEROELASTIC_SMOKE_MACH = 0.5
+AEROELASTIC_SMOKE_DECAY_CHORDS = 10.0
+FLUTTER_SMOKE_FACTOR = 1.1
+FLUTTER_SMOKE_DURATION = 0.5
 
 
 @dataclass(frozen=True)
@@ -659,6 +674,75 @@ def flutter_suppression_suite(
     return cases
 
 
+def aeroelastic_smoke_suite(
+    config_overrides: Mapping[str, Any] | None = None,
+) -> list[BenchmarkCase]:
+    """One short elastic case for tests: CS-25 1-cos H = 20 m at M = 0.5, 10 chords of decay.
+
+    Parameters
+    ----------
+    config_overrides : mapping or None, optional
+        As for :func:`aeroelastic_cs25_suite`.
+
+    Returns
+    -------
+    list of BenchmarkCase
+        The case (about 350 control steps), amplitude as in :func:`cs25_one_minus_cosine_suite`.
+    """
+    from gustenv.envs.presets import aeroelastic_config
+
+    base = _elastic_base(aeroelastic_config, config_overrides)
+    cfg = _with_mach(base, AEROELASTIC_SMOKE_MACH)
+    onset = cfg.gust_onset
+    gradient = AEROELASTIC_SMOKE_GRADIENT
+    gust = OneMinusCosineGust.cs25(
+        gradient, cfg.altitude, flight_profile_alleviation=BENCHMARK_FG, onset=onset
+    )
+    cfg = replace(
+        cfg,
+        episode_duration=episode_duration(
+            cfg, onset + 2.0 * gradient, AEROELASTIC_SMOKE_DECAY_CHORDS
+        ),
+    )
+    name = f"elastic smoke 1cos H={gradient:g}m M={cfg.mach:g}"
+    return [BenchmarkCase(name, cfg, gust, "1cos", gradient=gradient, amplitude=gust.amplitude)]
+
+
+def flutter_smoke_suite(
+    config_overrides: Mapping[str, Any] | None = None,
+) -> list[BenchmarkCase]:
+    """One short flutter case for tests: 1.1 U_F in the turbulence of ``flutter-suppression``.
+
+    Parameters
+    ----------
+    config_overrides : mapping or None, optional
+        As for :func:`aeroelastic_cs25_suite`.
+
+    Returns
+    -------
+    list of BenchmarkCase
+        The case, :data:`FLUTTER_SMOKE_DURATION` s (about 530 control steps).
+    """
+    from gustenv.envs.presets import REFERENCE_FLUTTER_MACH, flutter_suppression_config
+
+    base = _elastic_base(flutter_suppression_config, config_overrides)
+    cfg = replace(
+        _with_mach(base, round(FLUTTER_SMOKE_FACTOR * REFERENCE_FLUTTER_MACH, 6)),
+        episode_duration=FLUTTER_SMOKE_DURATION,
+    )
+    gust = _turbulence(cfg, FLUTTER_TURBULENCE_FRACTION, FLUTTER_TURBULENCE_SEED)
+    return [
+        BenchmarkCase(
+            name=f"flutter smoke {FLUTTER_SMOKE_FACTOR:g} U_F M={cfg.mach:g}",
+            config=cfg,
+            gust=gust,
+            family="vonkarman",
+            amplitude=gust.intensity,
+            seed=FLUTTER_TURBULENCE_SEED,
+        )
+    ]
+
+
 def robustness_suite(config_overrides: Mapping[str, Any] | None = None) -> list[BenchmarkCase]:
     """The robustness grid, :func:`gustenv.benchmark.robustness.robustness_suite` (seed 0).
 
@@ -688,6 +772,8 @@ SUITES: dict[str, Callable[..., list[BenchmarkCase]]] = {
     "aeroelastic-von-karman": aeroelastic_von_karman_suite,
     "flutter-suppression": flutter_suppression_suite,
     "robustness": robustness_suite,
+    "aeroelastic-smoke": aeroelastic_smoke_suite,
+    "flutter-smoke": flutter_smoke_suite,
 }
 
 

@@ -39,6 +39,8 @@ def test_suite_names_and_sizes():
         "aeroelastic-von-karman": 5,
         "flutter-suppression": 3,
         "robustness": 79,
+        "aeroelastic-smoke": 1,
+        "flutter-smoke": 1,
     }
     for name in SUITES:
         names = [c.name for c in make_suite(name)]

@@ -1,0 +1,145 @@
+"""agents/train.py and agents/evaluate.py on every task: the elastic env ids, domain
+randomisation from the env file, and ``--compare`` with the MPC, the oracle and the protocol's
+table. Short runs with small networks: they test the plumbing, not the learning.
+"""
+
+from __future__ import annotations
+
+import csv
+import importlib.util
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+
+pytest.importorskip("stable_baselines3")
+
+ROOT = Path(__file__).resolve().parents[2]
+CONFIGS = ROOT / "configs"
+
+
+def _load(name: str):
+    spec = importlib.util.spec_from_file_location(f"tasks_{name}", ROOT / "agents" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+train = _load("train")
+evaluate = _load("evaluate")
+
+
+def small(tmp: Path, source: str, **extra) -> Path:
+    """A copy of a shipped PPO config with a small network and short rollouts."""
+    data = yaml.safe_load((CONFIGS / source).read_text())
+    (env_id,) = data
+    data[env_id].update(
+        policy_kwargs="dict(net_arch=[16, 16])", n_steps=64, batch_size=64, n_epochs=1, **extra
+    )
+    path = tmp / source
+    path.write_text(yaml.safe_dump(data))
+    return path
+
+
+def args(config: Path, out: Path, steps: int, *more: str) -> list[str]:
+    return [
+        "--algo", "ppo", "--config", str(config), "--timesteps", str(steps), "--seed", "1",
+        "--out", str(out), "--n-envs", "2", "--eval-freq", "0", "--checkpoint-freq", "0",
+        "--no-progress", *more,
+    ]  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def elastic_run(tmp_path_factory):
+    tmp = tmp_path_factory.mktemp("elastic")
+    out = tmp / "run"
+    assert train.main(args(small(tmp, "ppo_aeroelastic.yaml"), out, 256)) == 0
+    return out
+
+
+@pytest.mark.parametrize(
+    "source, env_id, mach",
+    [
+        ("ppo_aeroelastic.yaml", "gustenv/AeroelasticGustAlleviation-v0", 0.5),
+        ("ppo_flutter.yaml", "gustenv/FlutterSuppression-v0", 0.66),
+    ],
+)
+def test_the_config_files_env_id_picks_the_task(tmp_path, source, env_id, mach):
+    out = tmp_path / "run"
+    assert train.main(args(small(tmp_path, source), out, 128)) == 0
+    resolved = yaml.safe_load((out / "config.yaml").read_text())
+    assert resolved["env_id"] == env_id
+    env = resolved["env_config"]
+    # the task's preset: the elastic section at its flight condition, reward on the loads
+    assert env["structure"]["pitch_frequency"] == pytest.approx(9.839)
+    assert env["mach"] == pytest.approx(mach)
+    assert env["reward_cl"] == 0.0 and env["reward_bending"] == 1.0
+    # env_kwargs' episode_steps replaces the preset's episode_duration
+    assert env["episode_duration"] is None and env["episode_steps"] in (400, 1000)
+
+
+def test_a_randomization_block_trains_on_randomised_envs(tmp_path):
+    env_file = tmp_path / "env.yaml"
+    env_file.write_text(
+        "mach: 0.5\nepisode_steps: 40\nair_data: true\n"
+        "randomization:\n  mach: [0.4, 0.6]\n  mach_resolution: 0.1\n"
+        "  delay_steps: [0, 1]\n  sensor_noise: [0, 1]\n"
+    )
+    out = tmp_path / "run"
+    argv = args(small(tmp_path, "ppo.yaml"), out, 128, "--env-config", str(env_file))
+    assert train.main(argv) == 0
+    resolved = yaml.safe_load((out / "config.yaml").read_text())
+    assert resolved["env_config"]["randomization"]["mach"] == [0.4, 0.6]
+    assert resolved["env_config"]["air_data"] is True
+    # the built envs draw the flight condition per episode
+    r = train.build_randomization([("f", yaml.safe_load(env_file.read_text()))])
+    assert r.mach_grid(0.5).tolist() == [0.4, 0.5, 0.6]
+
+
+@pytest.mark.parametrize(
+    "block, message",
+    [
+        ("randomization:\n  mach_range: [0.3, 0.5]\n", "unknown randomization field"),
+        ("randomization:\n  rate_factor: [0.0, 1.0]\n", "rate_factor"),
+    ],
+)
+def test_a_bad_randomization_block_names_the_file_and_field(tmp_path, capsys, block, message):
+    env_file = tmp_path / "env.yaml"
+    env_file.write_text("mach: 0.5\n" + block)
+    argv = args(small(tmp_path, "ppo.yaml"), tmp_path / "run", 64, "--env-config", str(env_file))
+    assert train.main(argv) == 2
+    err = capsys.readouterr().err
+    assert str(env_file) in err and message in err
+    assert not (tmp_path / "run").exists()  # refused before anything is written
+
+
+def test_an_elastic_policy_is_scored_on_elastic_suites_only(elastic_run, tmp_path, capsys):
+    argv = [str(elastic_run), "--suite", "smoke", "--out", str(tmp_path / "e"), "--no-plots"]
+    assert evaluate.main(argv) == 2
+    assert "AeroelasticGustAlleviation-v0" in capsys.readouterr().err
+
+
+def test_compare_runs_mpc_and_the_oracle_and_writes_the_protocol_table(elastic_run, tmp_path):
+    out = tmp_path / "eval"
+    argv = [
+        str(elastic_run), "--suite", "aeroelastic-smoke", "--out", str(out), "--compare",
+        "--controllers", "zero,lqg,mpc,oracle", "--no-plots", "--no-progress",
+    ]  # fmt: skip
+    assert evaluate.main(argv) == 0
+    rows = list(csv.DictReader((out / "results.csv").open()))
+    names = {r["controller"] for r in rows}
+    assert {"zero", "lqg", "mpc", "oracle", elastic_run.name} <= names
+    gap = {r["controller"]: float(r["optimality_gap"]) for r in rows}
+    assert gap["oracle"] == 0.0
+    # the oracle is a lower bound of every controller's J on the same case
+    assert all(g >= -1e-6 for n, g in gap.items() if np.isfinite(g))
+    assert (out / "oracle.csv").is_file()
+    table = (out / "protocol.md").read_text()
+    assert "IQM optimality gap" in table and "peak bending red." in table
+    assert "| ppo (1 runs) | 1 |" in table
+
+
+def test_default_compare_list_has_every_design_and_the_oracle():
+    names = evaluate.COMPARE_DEFAULT.split(",")
+    assert {"pid", "feedforward", "lqg", "mpc", "oracle"} <= set(names)
