@@ -7,6 +7,10 @@ gustenv/AeroelasticGustAlleviation-v0:
   n_envs: 16
   n_timesteps: !!float 5e5
   policy: MlpPolicy
+  # the observation has accelerations and strains but no rates: for an oscillating mode the
+  # acceleration is in phase with the displacement, so a policy of one observation cannot
+  # add damping (a velocity feedback); the last 4 observations carry the phase
+  frame_stack: 4
   normalize: "{'norm_obs': True, 'norm_reward': True}"
   n_steps: 256             # per env: 16 x 256 = 4096 transitions per update
   batch_size: 256

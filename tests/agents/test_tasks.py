@@ -75,8 +75,11 @@ def test_the_config_files_env_id_picks_the_task(tmp_path, source, env_id, mach):
     assert env["structure"]["pitch_frequency"] == pytest.approx(9.839)
     assert env["mach"] == pytest.approx(mach)
     assert env["reward_cl"] == 0.0 and env["reward_bending"] == 1.0
-    # env_kwargs' episode_steps replaces the preset's episode_duration
-    assert env["episode_duration"] is None and env["episode_steps"] in (400, 1000)
+    if source == "ppo_aeroelastic.yaml":  # env_kwargs' episode_steps replaces the duration
+        assert env["episode_duration"] is None and env["episode_steps"] == 400
+    else:  # the preset's 3 s: the open loop needs more than 1000 steps to reach a limit
+        assert env["episode_duration"] == 3.0 and env["episode_steps"] is None
+    assert resolved["hyperparameters"]["frame_stack"] == 4
 
 
 def test_a_randomization_block_trains_on_randomised_envs(tmp_path):
