@@ -202,6 +202,20 @@ def parse_args(argv: list[str] | None) -> argparse.Namespace:
         default=None,
         help="aerodynamic model, rom or full (default: the suite's, rom)",
     )
+    p.add_argument(
+        "--robustness",
+        default=None,
+        metavar="LIST",
+        help="comma-separated perturbations (gustenv.benchmark.robustness, e.g. "
+        "mach-0.6-fixed,sensor-noise,lidar,delay-1,rate-limit-0.7) flown on every case of the "
+        "suite besides the nominal one; on --suite robustness the subset of its grid",
+    )
+    p.add_argument(
+        "--robustness-seed",
+        type=int,
+        default=0,
+        help="seed of the perturbations' random errors (>= 0)",
+    )
     p.add_argument("--name", default=None, help="label of the policy (default: the run folder)")
     p.add_argument("--model", default="model.zip", help="model file in RUN")
     p.add_argument("--threads", type=int, default=1, help="torch CPU threads")
@@ -366,20 +380,25 @@ def evaluate(args: argparse.Namespace) -> int:
     if out.exists() and not out.is_dir():
         raise ValueError(f"--out {out} exists and is not a folder")
     old_rows = read_results_csv(previous) if previous.is_file() else []
-    suite_cases = {c.name for c in make_suite(args.suite)}
+    cases = make_suite(args.suite, overrides or None, fidelity=args.fidelity)
+    robust = args.robustness is not None or args.suite == "robustness"
+    if robust:
+        from gustenv.benchmark.robustness import cli_cases
+
+        cases = cli_cases(args.suite, cases, args.robustness, args.robustness_seed, args.fidelity)
+    if previous.is_file() and record and record.get("robustness") != args.robustness:
+        raise ValueError(
+            f"--out {out} holds results of --robustness {record.get('robustness')!r}, not "
+            f"{args.robustness!r}: they would be mixed into one table; use another --out"
+        )
+    suite_cases = {c.name for c in cases}
     foreign = sorted({r.case for r in old_rows} - suite_cases)
     if foreign:  # a results.csv of another suite (written without runs.json)
         raise ValueError(
             f"--out {out}: its results.csv holds cases that are not in suite {args.suite!r} "
             f"({', '.join(foreign[:3])}); use another --out"
         )
-    results = run_suite(
-        args.suite,
-        controllers,
-        progress=not args.no_progress,
-        fidelity=args.fidelity,
-        config_overrides=overrides or None,
-    )
+    results = run_suite(cases, controllers, progress=not args.no_progress)
     merged = merge_results(old_rows, results)
     known = dict(record.get("runs", {})) if previous.is_file() else {}
     known.update({name: algo for algo, names in groups.items() for name in names})
@@ -396,8 +415,13 @@ def evaluate(args: argparse.Namespace) -> int:
         plots=not args.no_plots,
         title=f"Benchmark {args.suite} ({fidelity}): {names} ({label})",
     )
+    if robust:
+        from gustenv.benchmark.robustness import write_robustness_report
+
+        write_robustness_report(cases, merged, paths)
     paths["runs"] = write_runs_record(
-        out, {"suite": args.suite, "fidelity": fidelity, "runs": known}
+        out,
+        {"suite": args.suite, "fidelity": fidelity, "robustness": args.robustness, "runs": known},
     )
     kept = len(merged) - len(results)
     if kept:

@@ -446,8 +446,7 @@ def hyperparameter_env_id(path: Path, data: Any = None) -> str:
     keys = list(data) if isinstance(data, dict) else type(data).__name__
     if not isinstance(data, dict) or len(data) != 1 or next(iter(data)) not in ENV_IDS:
         raise ConfigError(
-            f"{path}: expected the top-level key to be one env id from {list(ENV_IDS)}, "
-            f"got {keys}"
+            f"{path}: expected the top-level key to be one env id from {list(ENV_IDS)}, got {keys}"
         )
     return next(iter(data))
 

@@ -146,3 +146,19 @@ def test_compare_runs_mpc_and_the_oracle_and_writes_the_protocol_table(elastic_r
 def test_default_compare_list_has_every_design_and_the_oracle():
     names = evaluate.COMPARE_DEFAULT.split(",")
     assert {"pid", "feedforward", "lqg", "mpc", "oracle"} <= set(names)
+
+
+def test_robustness_flies_the_policy_under_the_named_perturbations(tmp_path):
+    out = tmp_path / "rob"
+    run = ROOT / "agents" / "reference" / "ppo-cs25-1m"
+    argv = [
+        str(run), "--suite", "smoke", "--robustness", "delay-1", "--out", str(out),
+        "--compare", "--controllers", "zero", "--no-plots", "--no-progress",
+    ]  # fmt: skip
+    assert evaluate.main(argv) == 0
+    rows = list(csv.DictReader((out / "results.csv").open()))
+    assert {r["perturbation"] for r in rows} == {"nominal", "delay-1"}
+    assert {r["controller"] for r in rows} >= {"zero", "ppo-cs25-1m"}
+    # a rerun into the folder with other perturbations would mix tables: refused
+    argv[argv.index("delay-1")] = "sensor-noise"
+    assert evaluate.main(argv) == 2
