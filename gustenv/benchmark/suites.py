@@ -51,8 +51,9 @@ The suites (name, number of cases, cases):
     the elastic section, 1-cos H = 20 m at M = 0.5, 10 chords of decay (tests, the committed
     reference policy of ``AeroelasticGustAlleviation-v0``)
 ``flutter-smoke`` (1)
-    the elastic section at 1.1 U_F in the turbulence of ``flutter-suppression``, 0.5 s (tests,
-    the committed reference policy of ``FlutterSuppression-v0``)
+    the elastic section at 1.1 U_F in the turbulence of ``flutter-suppression``, 1.5 s: long
+    enough for the open loop to reach a limit (after about 1.0 s) (tests, the committed
+    reference policy of ``FlutterSuppression-v0``)
 ``robustness`` (79)
     base cases x named perturbations (off-design Mach, fixed and rescheduled designs, sensor
     noise, LIDAR errors, delays, a degraded actuator, model mismatch), clamped and elastic
@@ -209,7 +210,7 @@ AEROELASTIC_SMOKE_GRADIENT = 20.0
 AEROELASTIC_SMOKE_MACH = 0.5
 AEROELASTIC_SMOKE_DECAY_CHORDS = 10.0
 FLUTTER_SMOKE_FACTOR = 1.1
-FLUTTER_SMOKE_DURATION = 0.5
+FLUTTER_SMOKE_DURATION = 1.5
 
 
 @dataclass(frozen=True)
@@ -721,7 +722,8 @@ def flutter_smoke_suite(
     Returns
     -------
     list of BenchmarkCase
-        The case, :data:`FLUTTER_SMOKE_DURATION` s (about 530 control steps).
+        The case, :data:`FLUTTER_SMOKE_DURATION` s (about 1590 control steps); the open loop
+        reaches a limit after about 1090 of them.
     """
     from gustenv.envs.presets import REFERENCE_FLUTTER_MACH, flutter_suppression_config
 
