@@ -162,3 +162,27 @@ def test_robustness_flies_the_policy_under_the_named_perturbations(tmp_path):
     # a rerun into the folder with other perturbations would mix tables: refused
     argv[argv.index("delay-1")] = "sensor-noise"
     assert evaluate.main(argv) == 2
+
+
+@pytest.mark.parametrize(
+    "name, suite",
+    [("ppo-aeroelastic-1m", "aeroelastic-smoke"), ("ppo-flutter-1m", "flutter-smoke")],
+)
+def test_the_committed_elastic_reference_policies(tmp_path, name, suite):
+    """Each elastic task's small committed PPO policy evaluates in one command and does its job:
+    on the gust it reduces the peak bending load, beyond its flutter speed it holds the section
+    for the whole case, where the open loop reaches a limit and the episode ends."""
+    out = tmp_path / "eval"
+    argv = [
+        str(ROOT / "agents" / "reference" / name), "--suite", suite, "--out", str(out),
+        "--compare", "--controllers", "zero", "--no-plots", "--no-progress",
+    ]  # fmt: skip
+    assert evaluate.main(argv) == 0
+    rows = {r["controller"]: r for r in csv.DictReader((out / "results.csv").open())}
+    policy, zero = rows[name], rows["zero"]
+    assert policy["failed"].lower() in ("false", "0")
+    assert float(policy["peak_bending"]) < 0.8 * float(zero["peak_bending"])
+    if suite == "flutter-smoke":
+        assert zero["terminated"].lower() == "true"  # the case is long enough to diverge
+        assert policy["terminated"].lower() == "false"
+        assert int(policy["steps"]) > int(zero["steps"])
