@@ -16,7 +16,9 @@ bit** (``tests/envs/test_bit_identity.py`` and the vector env's single-env equal
   ``numpy.exp`` also evaluates the rare rate-limited transition step;
 * ``x**2`` of the reward is ``x * x``, which is what numpy evaluates for an array squared;
 * the state-space update ``y = x C^T + u D^T``, ``x' = [x, u] [A^T; B^T]`` is the same numpy
-  expression on ``(1, n)`` rows of the same matrices (the same BLAS calls).
+  expression on ``(1, n)`` rows of the same matrices (the same BLAS calls), ``[x, u]`` held in
+  two preallocated rows, the product written into the other one's ``x`` (as ``RomCore``'s
+  double buffers).
 
 The reference for every formula is :mod:`gustenv.envs.rom_core` (and
 :func:`gustenv.kinematics.actuator.actuator_step_batch`, :func:`gustenv.envs.reward.reward_terms`,
@@ -103,6 +105,11 @@ class SingleRomCore:
         for tau in self.time_constants:
             safe_tau = np.array([tau if tau > 0.0 else 1.0])
             self._lag_decay.append(float(np.exp(-dt / safe_tau)[0]))
+        # r tau: the distance below which the lag alone moves the surface (the same product
+        # as _actuator's)
+        self._linear = [
+            r * tau for r, tau in zip(self.rate_limits, self.time_constants, strict=True)
+        ]
         # sensor offsets in solver-step boundaries (leading edge first), as RomCore's
         chords_per_boundary = self.solver_dt / self.seconds_per_chord
         offsets = np.concatenate([[0.0], np.asarray(config.preview_distances, float)])
@@ -137,10 +144,30 @@ class SingleRomCore:
         self._noise = config.observation_noise
         self._cl_limit = config.cl_limit
         self.gust: GustField | None = None
-        self.x = np.zeros((1, a.shape[0]))
+        # the state and the step's inputs side by side, [x, u] (1, n_x + n_u), in two buffers:
+        # the product [x, u] [A^T; B^T] is written into the other one's x (no concatenation).
+        # The input columns that no surface and no gust writes stay 0, as in a fresh u.
+        self._nx = nx = a.shape[0]
+        self._buffers = [np.zeros((1, nx + self._n_inputs)) for _ in range(2)]
+        self._make_views()
+        self._current = 0
         self.y = np.zeros(c.shape[0])
         self._y_list = self.y.tolist()
         self.reset_state()
+
+    def _make_views(self) -> None:
+        """Per buffer: ``[x, u]``, its ``x`` and ``u`` parts and the row of ``u``."""
+        nx = self._nx
+        self._views = [(xu, xu[:, :nx], xu[:, nx:], xu[0, nx:]) for xu in self._buffers]
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        del state["_views"]  # views do not survive a copy as views; rebuilt from the buffers
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._make_views()
 
     # ------------------------------------------------------------------ episodes
     def reset_state(self) -> None:
@@ -241,10 +268,11 @@ class SingleRomCore:
         limits = self.position_limits
         self.commands = commands = [v * lim for v, lim in zip(clipped, limits, strict=True)]
         q = self._q
-        u = np.zeros((1, self._n_inputs))
-        row = u[0]
+        # this step's inputs go into the current [x, u] buffer, the new state into the other
+        xu, x, u, row = self._views[self._current]
         pos_hit = rate_hit = False
         start = self.positions
+        dt = self.solver_dt
         new = []
         for j, p in enumerate(start):
             command = commands[j]
@@ -256,16 +284,26 @@ class SingleRomCore:
                 pos_hit = True
             tau = self.time_constants[j]
             r = self.rate_limits[j]
+            linear = self._linear[j]
             decay = self._lag_decay[j]
             for i in range(q):
                 error = target - p
-                if tau > 0.0 and error != 0.0 and abs(error) < r * tau:
+                distance = abs(error)
+                if tau > 0.0 and error != 0.0 and distance < linear:
                     # the lag without the rate limit (the common case), inline
-                    distance = abs(error)
                     if error >= 0.0:
                         p = target - distance * decay
                     else:
                         p = target - -1.0 * (distance * decay)
+                elif tau > 0.0 and error != 0.0 and (distance - linear) / r >= dt:
+                    # at the rate limit for the whole step (r is finite here: distance is
+                    # at least r tau), inline: _actuator's saturated branch
+                    remaining = distance - r * dt
+                    if error >= 0.0:
+                        p = target - remaining
+                    else:
+                        p = target - -1.0 * remaining
+                    rate_hit = True
                 else:
                     p, _, rate_lim = self._actuator(j, p, command)
                     rate_hit = rate_hit or rate_lim
@@ -280,12 +318,21 @@ class SingleRomCore:
         row[self._gust_cols] = self._table_array[first : first + q]
         self.steps += 1
         self.sensor_values = self._sample_sensors()
-        x = self.x
         y = x @ self._ct + u @ self._dt
-        # np.hstack of two rows is this concatenate (the same array)
-        self.x = np.concatenate([x, u], axis=1) @ self._abt
+        # [x, u] [A^T; B^T] (np.hstack of the two rows, as before: the same product)
+        self._current = other = 1 - self._current
+        np.matmul(xu, self._abt, out=self._views[other][1])
         self.y = y[0]
         self._y_list = self.y.tolist()
+
+    @property
+    def x(self) -> np.ndarray:
+        """The model state after the last step, ``(1, n_x)`` (a view of the current buffer)."""
+        return self._views[self._current][1]
+
+    @x.setter
+    def x(self, value: np.ndarray) -> None:
+        self._views[self._current][1][...] = value
 
     # ------------------------------------------------------------------ outputs
     @property
