@@ -123,6 +123,21 @@ class CoupledSection:
     hinge : float or None, optional
         Flap hinge ``x_h/c`` for the hinge moment [-].
 
+    Attributes
+    ----------
+    state : numpy.ndarray
+        ``(xi, alpha, xi', alpha')`` at the end of the last step, shape ``(4,)`` [-, rad, per
+        chord].
+    force : numpy.ndarray
+        Generalised force held over the last step, shape ``(2,)`` (zeros after a reset) [-].
+
+    Notes
+    -----
+    :meth:`step_unchecked` and :meth:`advance_unchecked` (the env's) use the coupling that the
+    constructor (and every :meth:`step`) sets on :attr:`solver`
+    (:meth:`~gustenv.solver.CompressibleUVLM.set_coupling`); a solver coupled to another
+    structure in between is re-coupled by the next :meth:`step`.
+
     Examples
     --------
     >>> from gustenv.aeroelastic import TypicalSection, CoupledSection
@@ -158,6 +173,7 @@ class CoupledSection:
         self._g = section.force_matrix()
         # incidence per unit generalised force held over the step: E1 S Gamma
         self._gain = self._e1 @ self._gamma[:2] @ self._g
+        self.solver.set_coupling(self._gain, self._p)
         self.reset()
 
     def reset(self, state=None) -> None:
@@ -178,6 +194,7 @@ class CoupledSection:
             if x0.shape != (4,) or not np.all(np.isfinite(x0)):
                 raise ValueError("state must be 4 finite numbers (xi, alpha, xi', alpha')")
         self.state = x0
+        self.force = np.zeros(2)
 
     def step(self, incidence) -> CoupledStep:
         """One coupled solver step.
@@ -196,10 +213,53 @@ class CoupledSection:
         free = self._phi @ x_prev
         known = np.asarray(incidence, dtype=float) + self._e0 @ x_prev[:2] + self._e1 @ free[:2]
         loads = self.solver.step_coupled(known, self._gain, self._p)
-        cm_ea = loads.cm_le + self.x_ea * loads.cl
-        force = self._g @ np.array([loads.cl, cm_ea])
+        cm_ea = self._move(free, loads.cl, loads.cm_le)
+        return CoupledStep(loads=loads, cm_ea=cm_ea, state=self.state.copy(), force=self.force)
+
+    def _move(self, free: np.ndarray, cl: float, cm_le: float) -> float:
+        """The structure at the end of a step from its free motion and the step's loads;
+        ``cm_ea``."""
+        cm_ea = cm_le + self.x_ea * cl
+        self.force = force = self._g @ np.array([cl, cm_ea])
         self.state = free + self._gamma @ force
-        return CoupledStep(loads=loads, cm_ea=cm_ea, state=self.state.copy(), force=force)
+        return cm_ea
+
+    def step_unchecked(self, incidence: np.ndarray) -> StepLoads:
+        """:meth:`step` for a finite float64 ``(n_panels,)`` incidence, unchecked, returning
+        the loads only (the same numbers; :attr:`state` and :attr:`force` as after
+        :meth:`step`).
+
+        Parameters
+        ----------
+        incidence : numpy.ndarray
+            Incidence of everything but the section's motion at the control points at the
+            step midpoint, finite float64, shape ``(n_panels,)`` [rad].
+
+        Returns
+        -------
+        StepLoads
+            The solver's loads at the step midpoint.
+        """
+        x_prev = self.state
+        free = self._phi @ x_prev
+        known = incidence + self._e0 @ x_prev[:2] + self._e1 @ free[:2]
+        loads = self.solver.step_coupled_unchecked(known)
+        self._move(free, loads.cl, loads.cm_le)
+        return loads
+
+    def advance_unchecked(self, incidence: np.ndarray) -> None:
+        """:meth:`step_unchecked` without the loads (the same state and force afterwards).
+
+        Parameters
+        ----------
+        incidence : numpy.ndarray
+            As for :meth:`step_unchecked`, shape ``(n_panels,)`` [rad].
+        """
+        x_prev = self.state
+        free = self._phi @ x_prev
+        known = incidence + self._e0 @ x_prev[:2] + self._e1 @ free[:2]
+        cl, cm_le = self.solver.advance_coupled_unchecked(known)
+        self._move(free, cl, cm_le)
 
     def run(self, steps: int, incidence=None, state=None) -> dict:
         """March ``steps`` steps from undisturbed flow.

@@ -163,16 +163,16 @@ class FullAeroelasticModel:
         self.control_points = self._sim.solver.control_points
         self._minv = np.linalg.inv(config.section.mass_matrix())
         self._kc = np.hstack(config.section.stiffness_damping(config.speed_index))
-        self._last = None  # the last step's result, for its accelerations
+        self._moved = False  # whether a step was taken since the reset (else at rest)
 
     @property
     def acceleration(self) -> np.ndarray:
         """``(xi'', alpha'')`` at the end of the last step, from the equations of motion with
         its force, ``(2,)`` (zeros at rest); computed when read."""
-        out = self._last
-        if out is None:
+        if not self._moved:
             return np.zeros(2)
-        return self._minv @ (out.force - self._kc @ out.state)
+        sim = self._sim
+        return self._minv @ (sim.force - self._kc @ sim.state)
 
     @property
     def state(self) -> np.ndarray:
@@ -182,13 +182,24 @@ class FullAeroelasticModel:
     def reset(self) -> None:
         """Undisturbed flow, the structure at rest."""
         self._sim.reset()
-        self._last = None
+        self._moved = False
 
     def step(self, incidence: np.ndarray) -> StepLoads:
         """One coupled solver step (flap and gust incidence in, the motion added inside)."""
         out = self._sim.step(incidence)
-        self._last = out  # its accelerations when read (the env reads those of the last step)
+        self._moved = True
         return out.loads
+
+    def step_unchecked(self, incidence: np.ndarray) -> StepLoads:
+        """:meth:`step` for a finite float64 ``(n,)`` incidence, unchecked (the env's)."""
+        loads = self._sim.step_unchecked(incidence)
+        self._moved = True
+        return loads
+
+    def advance_unchecked(self, incidence: np.ndarray) -> None:
+        """:meth:`step_unchecked` without the loads (the same state afterwards)."""
+        self._sim.advance_unchecked(incidence)
+        self._moved = True
 
 
 def make_aero_model(config: GustEnvConfig) -> AeroModel:
@@ -445,6 +456,7 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         self._position_shapes = np.stack([f for f, _ in shapes])  # (n_act, n)
         self._rate_shapes = np.stack([g for _, g in shapes])
         self._limits = np.asarray(limits)
+        self._limit_list = self._limits.tolist()
         self._rate_limits = np.asarray([a.rate_limit for a in actuators])
         # per surface: its actuator's unchecked step and mode shapes (the full fidelity's loop)
         self._surface_shapes = tuple(
@@ -470,6 +482,7 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         self.observation_space = spaces.Box(-high, high, dtype=np.float32)
         self.action_space = spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
         self._obs_high = high.astype(np.float64)
+        self._obs_high_list = self._obs_high.tolist()
         # the elastic section (None: the clamped airfoil)
         self._struct = StructureView(config) if config.structure is not None else None
         self.observation_names = (
@@ -493,11 +506,7 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         self._k = 0  # solver steps
         self._steps = 0  # control steps
         self._ended = ""  # "terminated" or "truncated" once the episode has ended
-        self._sq = (
-            self._struct.quantities(np.zeros((1, 4)), np.zeros((1, 2)))
-            if self._struct is not None
-            else None
-        )
+        self._sq = self._struct.scalars([0.0] * 4, [0.0] * 2) if self._struct is not None else None
         self._positions = np.zeros(n_act)
         self._rates = np.zeros(n_act)
         self._commands = np.zeros(n_act)
@@ -703,8 +712,7 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             )
         n_act = len(self.surfaces)
         if (
-            self._rom
-            and type(action) is np.ndarray
+            type(action) is np.ndarray
             and (action.dtype is _FLOAT32 or action.dtype is _FLOAT64)
             and action.shape == (n_act,)
         ):
@@ -714,21 +722,29 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             for v in values:
                 if not math.isfinite(v):
                     raise ValueError(f"action must be finite (in [-1, 1]), got {values}")
-            return self._step_rom(values)
-        a = real_action(action, "action", f"({n_act},)").reshape(-1)
-        if a.size != n_act:
-            raise ValueError(
-                f"action must have shape ({n_act},) for actuator {self.config.actuator!r}, "
-                f"got {np.shape(action)}"
-            )
-        if not np.all(np.isfinite(a)):
-            raise ValueError(f"action must be finite (in [-1, 1]), got {a.tolist()}")
+        else:
+            a = real_action(action, "action", f"({n_act},)").reshape(-1)
+            if a.size != n_act:
+                raise ValueError(
+                    f"action must have shape ({n_act},) for actuator {self.config.actuator!r}, "
+                    f"got {np.shape(action)}"
+                )
+            if not np.all(np.isfinite(a)):
+                raise ValueError(f"action must be finite (in [-1, 1]), got {a.tolist()}")
+            values = a.tolist()
         if self._rom:
-            return self._step_rom(a.tolist())
-        clipped = np.clip(a, -1.0, 1.0)
-        if np.any(clipped != a):
+            return self._step_rom(values)
+        return self._step_full(values)
+
+    # ------------------------------------------------------------------ full fidelity
+    def _step_full(self, action: list[float]):
+        """:meth:`step` of the full fidelity for finite commands ``action`` (python floats)."""
+        # np.clip (max, then min) and the products with the limits, element by element
+        clipped = [min(max(v, -1.0), 1.0) for v in action]
+        if clipped != action:
             self._clipped += 1
-        self._commands = clipped * self._limits
+        commands = [v * lim for v, lim in zip(clipped, self._limit_list, strict=True)]
+        self._commands = np.array(commands)
 
         cfg = self.config
         period = cfg.control_period
@@ -737,9 +753,8 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         gust = self._panel_rows(self._k, period)  # (period, n) panel means
         max_abs_cl = 0.0
         loads = None
-        start = self._positions.copy()
+        start = self._positions
         positions = start.tolist()
-        commands = self._commands.tolist()
         surfaces = self._surface_shapes
         aero_step = self._aero_step
         aero_advance = self._aero_advance
@@ -787,10 +802,10 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
 
         terminated = cfg.cl_limit is not None and max_abs_cl > cfg.cl_limit
         if self._struct is not None:
-            self._sq = self._struct.quantities(
-                self._aero.state[None, :], self._aero.acceleration[None, :]
-            )
-            terminated = terminated or bool(self._struct.exceeded(self._sq)[0])
+            # StructureView.quantities of the one section, on python floats (the same values)
+            aero = self._aero
+            self._sq = self._struct.scalars(aero.state.tolist(), aero.acceleration.tolist())
+            terminated = terminated or self._struct.exceeded_scalars(self._sq)
         truncated = (not terminated) and self._steps >= self._max_steps
         self._ended = "terminated" if terminated else "truncated" if truncated else ""
         terms = self._reward_terms(terminated)
@@ -901,8 +916,8 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             "rate": -cfg.reward_rate * rate,
         }
         if sq is not None:
-            bending = float(sq["bending_coefficient"][0])
-            torsion = float(sq["torsion_coefficient"][0])
+            bending = sq["bending_coefficient"]
+            torsion = sq["torsion_coefficient"]
             terms["bending"] = -cfg.reward_bending * (bending / CL_SCALE) ** 2
             terms["torsion"] = -cfg.reward_torsion * (torsion / CM_SCALE) ** 2
         terms["termination"] = -cfg.termination_penalty if terminated else 0.0
@@ -921,11 +936,20 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         if self._taps is not None:
             values += (np.interp(self._taps, self._x, self._dcp) / DCP_SCALE).tolist()
         if self._struct is not None:
-            values += self._struct.observation(self._sq)[0].tolist()
-        obs = np.array(values)
-        if self.config.observation_noise > 0.0:
-            obs = obs + self.config.observation_noise * self.np_random.standard_normal(obs.size)
-        return np.clip(obs, -self._obs_high, self._obs_high).astype(np.float32)
+            values += self._struct.observation_scalars(self._sq)
+        noise = self.config.observation_noise
+        if noise > 0.0:  # obs + noise * eps, element by element
+            eps = self.np_random.standard_normal(len(values)).tolist()
+            values = [v + noise * e for v, e in zip(values, eps, strict=True)]
+        # np.clip(obs, -high, high) (max, then min), then the float32 cast of astype
+        out = []
+        for v, hi in zip(values, self._obs_high_list, strict=True):
+            if v > hi:
+                v = hi
+            elif v < -hi:
+                v = -hi
+            out.append(v)
+        return np.array(out, dtype=np.float32)
 
     def _info(self, terms: dict[str, float]) -> dict[str, Any]:
         c = self.config.chord
@@ -951,9 +975,10 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         if self.config.report_uncontrolled:
             info["cl_uncontrolled"] = float(self._cl_u)
             info["cm_uncontrolled"] = float(self._cm_u)
-        if self._sq is not None:
-            for key, value in self._sq.items():
-                info[key] = value[0].copy() if value.ndim > 1 else float(value[0])
+        sq = self._sq
+        if sq is not None:
+            info.update(sq)  # floats, in the order of StructureView.quantities
+            info["acceleration_up"] = np.array(sq["acceleration_up"])
         return info
 
     @property

@@ -34,7 +34,7 @@ import numpy as np
 from gustenv.envs.config import GustEnvConfig
 from gustenv.envs.reward import CL_SCALE, CM_SCALE, DCP_SCALE, OBS_BOUND, UPWASH_SCALE
 from gustenv.envs.rom_core import SURFACE_CHANNELS, observation_count, plant_model
-from gustenv.envs.structure import ACCELERATION_SCALE, PITCH_SCALE, PLUNGE_SCALE, StructureView
+from gustenv.envs.structure import StructureView
 from gustenv.gusts import GustField
 from gustenv.gusts.sampling import boundary_cells
 
@@ -125,7 +125,6 @@ class SingleRomCore:
         if self.structure is not None:
             self._state_cols = [outputs.index(n) for n in ("xi", "alpha", "xi_rate", "alpha_rate")]
             self._acc_cols = [outputs.index("xi_acc"), outputs.index("alpha_acc")]
-            self._arms = self.structure.arms.tolist()
         n_obs = observation_count(config)
         high = np.full(n_obs, OBS_BOUND)
         high[2 : 2 + 2 * len(self.surfaces)] = 1.0
@@ -377,37 +376,14 @@ class SingleRomCore:
         if s is None:
             return None
         y = self._y_list
-        xi, alpha, xi_rate, alpha_rate = (y[k] for k in self._state_cols)
-        xi_acc, alpha_acc = (y[k] for k in self._acc_cols)
-        b, w = s.semichord, s.rate_scale
-        h = xi * b
-        h_acc = xi_acc * b * w * w
-        a_acc = alpha_acc * w * w
-        return {
-            "plunge": h,
-            "pitch": alpha,
-            "plunge_rate": xi_rate * b * w,
-            "pitch_rate": alpha_rate * w,
-            "plunge_acceleration": h_acc,
-            "pitch_acceleration": a_acc,
-            "bending_per_span": s.k_h * h,
-            "torsion_per_span": s.k_alpha * alpha,
-            "bending_coefficient": s.bending_coefficient * h,
-            "torsion_coefficient": s.torsion_coefficient * alpha,
-            # -(h_acc + arm a_acc) per accelerometer, as a list (the env's info makes the array)
-            "acceleration_up": [-(h_acc + arm * a_acc) for arm in self._arms],
-        }
+        return s.scalars([y[k] for k in self._state_cols], [y[k] for k in self._acc_cols])
 
     def end_flags(self, sq: dict | None) -> tuple[bool, bool]:
         """``(terminated, truncated)`` of the last step (``sq``: :meth:`structure_scalars`)."""
         limit = self._cl_limit
         terminated = limit is not None and abs(self._y_list[0]) > limit
-        if sq is not None:
-            s = self.structure
-            if s.max_plunge is not None and abs(sq["plunge"]) > s.max_plunge:
-                terminated = True
-            if s.max_pitch is not None and abs(sq["pitch"]) > s.max_pitch:
-                terminated = True
+        if sq is not None and self.structure.exceeded_scalars(sq):
+            terminated = True
         truncated = (not terminated) and self.steps >= self.max_steps
         return terminated, truncated
 
@@ -447,9 +423,7 @@ class SingleRomCore:
         if self.n_taps:
             values += (self.y[self._taps_cols] / DCP_SCALE).tolist()
         if sq is not None:
-            values += [v / ACCELERATION_SCALE for v in sq["acceleration_up"]]
-            values.append(sq["plunge"] / (PLUNGE_SCALE * self.structure.semichord))
-            values.append(sq["pitch"] / PITCH_SCALE)
+            values += self.structure.observation_scalars(sq)
         noise = self._noise
         if noise > 0.0:  # obs + noise * eps, element by element
             eps = rng.standard_normal(len(values)).tolist()

@@ -63,6 +63,7 @@ class StructureView:
         # accelerometer arms from the elastic axis [m]
         x_ea = sec.elastic_axis_chord * config.chord
         self.arms = np.asarray(config.accelerometers, float) * config.chord - x_ea
+        self._arm_list = self.arms.tolist()
         self.n_sensors = self.arms.size + 2
         self.max_plunge = config.max_plunge
         self.max_pitch = (
@@ -105,6 +106,61 @@ class StructureView:
             "torsion_coefficient": self.torsion_coefficient * alpha,
             "acceleration_up": -(h_acc[:, None] + self.arms[None, :] * a_acc[:, None]),
         }
+
+    def scalars(
+        self, state: list[float], acceleration: list[float]
+    ) -> dict[str, float | list[float]]:
+        """:meth:`quantities` of ONE section on python floats (the single env's).
+
+        The arithmetic of :meth:`quantities` element by element (the same IEEE operations in
+        the same order), so every value is bit for bit that of :meth:`quantities`.
+
+        Parameters
+        ----------
+        state : list of float
+            ``(xi, alpha, xi', alpha')`` [solver units].
+        acceleration : list of float
+            ``(xi'', alpha'')`` [per chord^2].
+
+        Returns
+        -------
+        dict
+            The keys of :meth:`quantities` in its order, floats, and ``acceleration_up`` a
+            list of floats, one per accelerometer [m/s^2].
+        """
+        xi, alpha, xi_rate, alpha_rate = state
+        xi_acc, alpha_acc = acceleration
+        b, w = self.semichord, self.rate_scale
+        h = xi * b
+        h_acc = xi_acc * b * w * w
+        a_acc = alpha_acc * w * w
+        return {
+            "plunge": h,
+            "pitch": alpha,
+            "plunge_rate": xi_rate * b * w,
+            "pitch_rate": alpha_rate * w,
+            "plunge_acceleration": h_acc,
+            "pitch_acceleration": a_acc,
+            "bending_per_span": self.k_h * h,
+            "torsion_per_span": self.k_alpha * alpha,
+            "bending_coefficient": self.bending_coefficient * h,
+            "torsion_coefficient": self.torsion_coefficient * alpha,
+            "acceleration_up": [-(h_acc + arm * a_acc) for arm in self._arm_list],
+        }
+
+    def observation_scalars(self, scalars: dict) -> list[float]:
+        """:meth:`observation` of ONE section from :meth:`scalars`, as a list of floats
+        (the same divisions)."""
+        out = [v / ACCELERATION_SCALE for v in scalars["acceleration_up"]]
+        out.append(scalars["plunge"] / (PLUNGE_SCALE * self.semichord))
+        out.append(scalars["pitch"] / PITCH_SCALE)
+        return out
+
+    def exceeded_scalars(self, scalars: dict) -> bool:
+        """:meth:`exceeded` of ONE section from :meth:`scalars`."""
+        if self.max_plunge is not None and abs(scalars["plunge"]) > self.max_plunge:
+            return True
+        return self.max_pitch is not None and abs(scalars["pitch"]) > self.max_pitch
 
     def observation(self, quantities: dict) -> np.ndarray:
         """Scaled sensors ``(N, n_stations + 2)``: accelerometers, then ``h`` and ``alpha``."""

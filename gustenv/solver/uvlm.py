@@ -479,6 +479,21 @@ class CompressibleUVLM:
     def _loads(self, dmu: np.ndarray, mu: np.ndarray, k: float) -> StepLoads:
         """Loads at the midpoint of step ``k`` with increments ``dmu`` and potential ``mu``."""
         h = self.lattice.h
+        dcp = self._pressure(dmu, mu)
+        cl = float(dcp.sum() * h)
+        cm_le = float(dcp @ self._w_le)
+        return StepLoads(
+            s=(k - 0.5) * self.dt,
+            cl=cl,
+            cm_le=cm_le,
+            cm_c4=cm_le + 0.25 * cl,
+            ch=float(dcp @ self._w_hinge),
+            dcp=dcp,
+        )
+
+    def _pressure(self, dmu: np.ndarray, mu: np.ndarray) -> np.ndarray:
+        """``dcp`` at the control points from a step's increments ``dmu`` and potential ``mu``."""
+        h = self.lattice.h
         if self.supersonic:
             # upwind: the jump at node i belongs to panel i (information only travels
             # downstream; the same discretisation as the local Ackeret term)
@@ -491,17 +506,7 @@ class CompressibleUVLM:
             nodal[1:-1] = 0.5 * (mu[:-1] + mu[1:])
             nodal[-1] = mu[-1]
             dmu_dx = (nodal[1:] - nodal[:-1]) / h  # np.diff(nodal) / h
-        dcp = 2.0 * (dmu / self.dt + dmu_dx)
-        cl = float(dcp.sum() * h)
-        cm_le = float(dcp @ self._w_le)
-        return StepLoads(
-            s=(k - 0.5) * self.dt,
-            cl=cl,
-            cm_le=cm_le,
-            cm_c4=cm_le + 0.25 * cl,
-            ch=float(dcp @ self._w_hinge),
-            dcp=dcp,
-        )
+        return 2.0 * (dmu / self.dt + dmu_dx)
 
     def pressure_operator(self) -> tuple[np.ndarray, np.ndarray]:
         """The pressure jump as a linear map of this step's increment and the new potential.
@@ -561,24 +566,65 @@ class CompressibleUVLM:
         alpha = np.asarray(incidence, dtype=float)
         if alpha.shape != (self.n_panels,) or not np.all(np.isfinite(alpha)):
             raise ValueError(f"incidence must be finite with shape ({self.n_panels},)")
+        self.set_coupling(gain, functional)
+        return self.step_coupled_unchecked(alpha)
+
+    def set_coupling(self, gain: np.ndarray, functional: np.ndarray) -> None:
+        """Factorise the coupled step of :meth:`step_coupled` for ``gain`` and ``functional``.
+
+        :meth:`step_coupled` calls it at every step (it recomputes nothing if they are those
+        of the last call); :meth:`step_coupled_unchecked` and :meth:`advance_coupled_unchecked`
+        use the coupling set last.
+
+        Parameters
+        ----------
+        gain : numpy.ndarray
+            Incidence per unit generalised load, shape ``(n_panels, r)`` [rad].
+        functional : numpy.ndarray
+            Generalised loads per unit ``dcp`` at the control points, shape ``(r, n_panels)``.
+        """
         gain = np.asarray(gain, dtype=float)
         functional = np.asarray(functional, dtype=float)
         key = (gain.tobytes(), functional.tobytes())
-        if getattr(self, "_coupling_key", None) != key:
-            q_dmu, q_mu = self.pressure_operator()
-            v = functional @ (q_dmu + q_mu)  # (r, n): generalised loads per dmu
-            a_inv_u = sla.lu_solve(self._lu, gain, check_finite=False)
-            small = np.eye(gain.shape[1]) + v @ a_inv_u
-            self._coupling = (functional @ q_mu, v, a_inv_u, np.linalg.inv(small))
-            self._coupling_key = key
-        p_mu, v, a_inv_u, small_inv = self._coupling
+        if getattr(self, "_coupling_key", None) == key:
+            return
+        q_dmu, q_mu = self.pressure_operator()
+        v = functional @ (q_dmu + q_mu)  # (r, n): generalised loads per dmu
+        a_inv_u = sla.lu_solve(self._lu, gain, check_finite=False)
+        small = np.eye(gain.shape[1]) + v @ a_inv_u
+        self._coupling = (gain.copy(), functional @ q_mu, v, a_inv_u, np.linalg.inv(small))
+        self._coupling_key = key
+
+    def _coupled_increments(self, alpha: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """``(dmu, mu)`` of the coupled step (under the caller's ``errstate``), uncommitted."""
+        gain, p_mu, v, a_inv_u, small_inv = self._coupling
+        rhs = -alpha - gain @ (p_mu @ self._mu) - self._history.pending()
+        if self._local is not None:
+            rhs -= self._local @ self._mu
+        y = self._solve(rhs)
+        dmu = y - a_inv_u @ (small_inv @ (v @ y))
+        return dmu, self._mu + dmu
+
+    def step_coupled_unchecked(self, incidence: np.ndarray) -> StepLoads:
+        """:meth:`step_coupled` with the coupling of the last :meth:`set_coupling`, unchecked.
+
+        Parameters
+        ----------
+        incidence : numpy.ndarray
+            Finite float64 known part of the incidence, shape ``(n_panels,)`` [rad].
+
+        Returns
+        -------
+        StepLoads
+            The loads at this step's midpoint, identical to :meth:`step_coupled`'s.
+
+        Raises
+        ------
+        ValueError
+            If the loads overflow float64 (the solver state is then unchanged).
+        """
         with np.errstate(over="ignore", invalid="ignore"):
-            rhs = -alpha - gain @ (p_mu @ self._mu) - self._history.pending()
-            if self._local is not None:
-                rhs -= self._local @ self._mu
-            y = self._solve(rhs)
-            dmu = y - a_inv_u @ (small_inv @ (v @ y))
-            mu = self._mu + dmu
+            dmu, mu = self._coupled_increments(incidence)
             loads = self._loads(dmu, mu, self._k + 1)
         if not _finite(loads):
             raise ValueError(
@@ -589,6 +635,43 @@ class CompressibleUVLM:
         self._mu = mu
         self._k += 1
         return loads
+
+    def advance_coupled_unchecked(self, incidence: np.ndarray) -> tuple[float, float]:
+        """:meth:`step_coupled_unchecked` returning only ``(cl, cm_le)`` (the same state after).
+
+        For a coupled structure whose force needs the lift and the moment of every step while
+        its caller reads the other loads of some steps only (the env: the last solver step of
+        a control step). The values are those of :meth:`step_coupled_unchecked`'s loads.
+
+        Parameters
+        ----------
+        incidence : numpy.ndarray
+            Finite float64 known part of the incidence, shape ``(n_panels,)`` [rad].
+
+        Returns
+        -------
+        cl, cm_le : float
+            Lift and moment about the leading edge (nose up) at the step midpoint [-].
+
+        Raises
+        ------
+        ValueError
+            If ``cl`` or ``cm_le`` overflows float64 (the solver state is then unchanged).
+        """
+        with np.errstate(over="ignore", invalid="ignore"):
+            dmu, mu = self._coupled_increments(incidence)
+            dcp = self._pressure(dmu, mu)
+            cl = float(dcp.sum() * self.lattice.h)
+            cm_le = float(dcp @ self._w_le)
+        if not (math.isfinite(cl) and math.isfinite(cm_le)):
+            raise ValueError(
+                f"the loads of coupled step {self._k + 1} overflow float64 (a diverging "
+                "coupled system, or an incidence too large); the solver state is unchanged"
+            )
+        self._history.push(dmu)
+        self._mu = mu
+        self._k += 1
+        return cl, cm_le
 
     def steady(self, incidence) -> StepLoads:
         """Steady state of the scheme for a constant incidence (the limit ``t -> inf``).

@@ -85,3 +85,41 @@ def test_coupled_rom_against_coupled_marching(mach, v, excitation):
         err = np.max(np.abs(r - f)) / np.max(np.abs(f))
         # the bound is 1 % of the peak; achieved 0.02 % (M = 0.5) to 0.12 % (M = 1.5)
         assert err < 0.01 / 3, (name, err)
+
+
+@pytest.mark.parametrize("mach", [0.5, 1.5])
+def test_unchecked_steps_are_the_checked_step_bit_for_bit(mach):
+    # the env's path (step_unchecked for the loads it reads, advance_unchecked for the others)
+    # moves the section and the solver exactly as step does, whatever the mix of the two
+    rng = np.random.default_rng(3)
+    sims = [CoupledSection(TEXTBOOK, mach, 1.0, n_panels=20, dt=0.05, hinge=0.75) for _ in "ab"]
+    for k in range(40):
+        inc = rng.standard_normal(20) * 0.01
+        ref = sims[0].step(inc)
+        if k % 3:
+            sims[1].advance_unchecked(inc)
+        else:
+            loads = sims[1].step_unchecked(inc)
+            assert (loads.cl, loads.cm_le, loads.cm_c4, loads.ch) == (
+                ref.loads.cl, ref.loads.cm_le, ref.loads.cm_c4, ref.loads.ch
+            )  # fmt: skip
+            np.testing.assert_array_equal(loads.dcp, ref.loads.dcp)
+        np.testing.assert_array_equal(sims[1].state, ref.state)
+        np.testing.assert_array_equal(sims[1].force, ref.force)
+    np.testing.assert_array_equal(sims[1].solver._mu, sims[0].solver._mu)
+
+
+def test_advance_coupled_returns_the_lift_and_moment_of_the_step():
+    rng = np.random.default_rng(4)
+    n = 20
+    gain = rng.standard_normal((n, 2)) * 0.05
+    functional = rng.standard_normal((2, n)) / n
+    a, b = CompressibleUVLM(0.5, n, 0.05), CompressibleUVLM(0.5, n, 0.05)
+    b.set_coupling(gain, functional)
+    for _ in range(20):
+        inc = rng.standard_normal(n) * 0.01
+        want = a.step_coupled(inc, gain, functional)
+        assert b.advance_coupled_unchecked(inc) == (want.cl, want.cm_le)
+    with pytest.raises(ValueError, match="overflow"):
+        b.advance_coupled_unchecked(np.full(n, 1e308))
+    assert b.step_count == 20  # the failed step is not committed

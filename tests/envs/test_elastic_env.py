@@ -222,3 +222,22 @@ def test_sb3_adapter_flies_the_elastic_section_and_reports_its_loads():
     for i in range(3):
         assert infos[i]["bending_coefficient"] == info_n["bending_coefficient"][i]
         assert infos[i]["plunge"] == info_n["plunge"][i]
+
+
+def test_structure_scalars_are_the_batched_quantities_bit_for_bit():
+    # the single envs' python-float view of one section against StructureView's arrays
+    from gustenv.envs.structure import StructureView
+
+    view = StructureView(aeroelastic_config(max_plunge=0.01, max_pitch_deg=0.5))
+    rng = np.random.default_rng(5)
+    for scale in (1e-6, 1e-3, 1.0):
+        state, acc = rng.standard_normal(4) * scale, rng.standard_normal(2) * scale
+        batched = view.quantities(state[None, :], acc[None, :])
+        scalars = view.scalars(state.tolist(), acc.tolist())
+        assert list(scalars) == list(batched)
+        for key, value in batched.items():
+            np.testing.assert_array_equal(np.asarray(scalars[key]), value[0])
+        np.testing.assert_array_equal(
+            view.observation_scalars(scalars), view.observation(batched)[0]
+        )
+        assert view.exceeded_scalars(scalars) == bool(view.exceeded(batched)[0])
