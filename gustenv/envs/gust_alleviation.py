@@ -483,6 +483,7 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         self.action_space = spaces.Box(-1.0, 1.0, shape=(n_act,), dtype=np.float32)
         self._obs_high = high.astype(np.float64)
         self._obs_high_list = self._obs_high.tolist()
+        self._obs_low_list = [-v for v in self._obs_high_list]
         # the elastic section (None: the clamped airfoil)
         self._struct = StructureView(config) if config.structure is not None else None
         self.observation_names = (
@@ -942,14 +943,13 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             eps = self.np_random.standard_normal(len(values)).tolist()
             values = [v + noise * e for v, e in zip(values, eps, strict=True)]
         # np.clip(obs, -high, high) (max, then min), then the float32 cast of astype
-        out = []
-        for v, hi in zip(values, self._obs_high_list, strict=True):
-            if v > hi:
-                v = hi
-            elif v < -hi:
-                v = -hi
-            out.append(v)
-        return np.array(out, dtype=np.float32)
+        return np.array(
+            [
+                hi if v > hi else low if v < low else v
+                for v, hi, low in zip(values, self._obs_high_list, self._obs_low_list, strict=True)
+            ],
+            dtype=np.float32,
+        )
 
     def _info(self, terms: dict[str, float]) -> dict[str, Any]:
         c = self.config.chord

@@ -28,6 +28,7 @@ The reference for every formula is :mod:`gustenv.envs.rom_core` (and
 from __future__ import annotations
 
 import math
+import operator
 
 import numpy as np
 
@@ -110,6 +111,18 @@ class SingleRomCore:
         self._linear = [
             r * tau for r, tau in zip(self.rate_limits, self.time_constants, strict=True)
         ]
+        # per surface: its first input column, position limit, tau, rate limit, r tau, lag decay
+        self._surface_constants = list(
+            zip(
+                self._surface_start,
+                self.position_limits,
+                self.time_constants,
+                self.rate_limits,
+                self._linear,
+                self._lag_decay,
+                strict=True,
+            )
+        )
         # sensor offsets in solver-step boundaries (leading edge first), as RomCore's
         chords_per_boundary = self.solver_dt / self.seconds_per_chord
         offsets = np.concatenate([[0.0], np.asarray(config.preview_distances, float)])
@@ -125,10 +138,13 @@ class SingleRomCore:
         if self.structure is not None:
             self._state_cols = [outputs.index(n) for n in ("xi", "alpha", "xi_rate", "alpha_rate")]
             self._acc_cols = [outputs.index("xi_acc"), outputs.index("alpha_acc")]
+            self._state_of = operator.itemgetter(*self._state_cols)
+            self._acc_of = operator.itemgetter(*self._acc_cols)
         n_obs = observation_count(config)
         high = np.full(n_obs, OBS_BOUND)
         high[2 : 2 + 2 * len(self.surfaces)] = 1.0
         self._high_list = high.tolist()
+        self._low_list = [-v for v in self._high_list]
         self._gust_start_state = b[:, self._gust_cols.stop - 1].copy()
         # reward weights
         self._w = (
@@ -275,16 +291,11 @@ class SingleRomCore:
         new = []
         for j, p in enumerate(start):
             command = commands[j]
-            col = self._surface_start[j]
-            limit = limits[j]
+            col, limit, tau, r, linear, decay = self._surface_constants[j]
             # the command is held: its clipped value and the position limit flag are fixed
             target = min(max(command, -limit), limit)
             if abs(command) >= limit:
                 pos_hit = True
-            tau = self.time_constants[j]
-            r = self.rate_limits[j]
-            linear = self._linear[j]
-            decay = self._lag_decay[j]
             for i in range(q):
                 error = target - p
                 distance = abs(error)
@@ -376,7 +387,7 @@ class SingleRomCore:
         if s is None:
             return None
         y = self._y_list
-        return s.scalars([y[k] for k in self._state_cols], [y[k] for k in self._acc_cols])
+        return s.scalars(self._state_of(y), self._acc_of(y))
 
     def end_flags(self, sq: dict | None) -> tuple[bool, bool]:
         """``(terminated, truncated)`` of the last step (``sq``: :meth:`structure_scalars`)."""
@@ -417,9 +428,13 @@ class SingleRomCore:
         """The scaled float32 observation (noise from ``rng``), as ``RomCore.observations``."""
         y = self._y_list
         values = [y[0] / CL_SCALE, y[1] / CM_SCALE]
-        values += [p / lim for p, lim in zip(self.positions, self.position_limits, strict=True)]
-        values += [r / lim for r, lim in zip(self.rates, self.rate_limits, strict=True)]
-        values += [v / UPWASH_SCALE for v in self.sensor_values[1:]]
+        for p, lim in zip(self.positions, self.position_limits, strict=True):
+            values.append(p / lim)
+        for r, lim in zip(self.rates, self.rate_limits, strict=True):
+            values.append(r / lim)
+        sensors = self.sensor_values
+        for k in range(1, len(sensors)):
+            values.append(sensors[k] / UPWASH_SCALE)
         if self.n_taps:
             values += (self.y[self._taps_cols] / DCP_SCALE).tolist()
         if sq is not None:
@@ -430,11 +445,10 @@ class SingleRomCore:
             values = [v + noise * e for v, e in zip(values, eps, strict=True)]
         # np.clip(obs, -high, high) (finite values: max then min), then the float32 cast
         # that astype applies (the same C cast of each double)
-        out = []
-        for v, hi in zip(values, self._high_list, strict=True):
-            if v > hi:
-                v = hi
-            elif v < -hi:
-                v = -hi
-            out.append(v)
-        return np.array(out, dtype=np.float32)
+        return np.array(
+            [
+                hi if v > hi else low if v < low else v
+                for v, hi, low in zip(values, self._high_list, self._low_list, strict=True)
+            ],
+            dtype=np.float32,
+        )

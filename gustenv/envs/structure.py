@@ -19,6 +19,7 @@ Both fidelities describe the section at the end of each control step by its stat
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -108,7 +109,7 @@ class StructureView:
         }
 
     def scalars(
-        self, state: list[float], acceleration: list[float]
+        self, state: Sequence[float], acceleration: Sequence[float]
     ) -> dict[str, float | list[float]]:
         """:meth:`quantities` of ONE section on python floats (the single env's).
 
@@ -117,9 +118,9 @@ class StructureView:
 
         Parameters
         ----------
-        state : list of float
+        state : sequence of float
             ``(xi, alpha, xi', alpha')`` [solver units].
-        acceleration : list of float
+        acceleration : sequence of float
             ``(xi'', alpha'')`` [per chord^2].
 
         Returns
