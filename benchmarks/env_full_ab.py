@@ -25,6 +25,7 @@ from pathlib import Path
 _WORKER = r"""
 import json, sys, time
 import numpy as np
+import gustenv
 from gustenv.envs import GustAlleviationEnv, GustDistribution, GustEnvConfig
 from gustenv.envs.presets import aeroelastic_config
 
@@ -56,7 +57,8 @@ def episode(actuator, steps, gust, elastic, seed=0):
 for line in sys.stdin:
     args = json.loads(line)
     cpu, numbers = episode(**args)
-    sys.stdout.write(json.dumps({"cpu": cpu, "numbers": numbers}) + "\n")
+    answer = {"cpu": cpu, "numbers": numbers, "package": gustenv.__file__}
+    sys.stdout.write(json.dumps(answer) + "\n")
     sys.stdout.flush()
 """
 
@@ -117,13 +119,14 @@ def main(argv: list[str] | None = None) -> int:
     }
     workers = {"before": _start(args.before), "after": _start(args.after)}
     best = {"before": float("inf"), "after": float("inf")}
-    last = {}
+    last, package = {}, {}
     try:
         for _ in range(args.rounds):
             for name, worker in workers.items():
                 answer = _ask(worker, request)
                 best[name] = min(best[name], answer["cpu"])
                 last[name] = answer["numbers"]
+                package[name] = Path(answer["package"]).parent
     finally:
         for worker in workers.values():
             worker.stdin.close()
@@ -131,9 +134,8 @@ def main(argv: list[str] | None = None) -> int:
     label = f"{args.actuator}, {args.gust}{', elastic section' if args.elastic else ''}"
     print(f"{label}: {args.steps} control steps per episode, best of {args.rounds} episodes")
     for name in ("before", "after"):
-        tree = args.before if name == "before" else args.after
         rate = args.steps / best[name]
-        print(f"{name:>6s} ({tree}): {rate:8.0f} control steps/s of CPU time")
+        print(f"{name:>6s} (gustenv from {package[name]}): {rate:8.0f} control steps/s of CPU time")
     print(f"speedup {best['before'] / best['after']:.2f}")
     print(f"max_relative_difference {max_relative_difference(last['before'], last['after']):.3g}")
     return 0
