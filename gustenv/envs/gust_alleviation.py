@@ -943,13 +943,10 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             eps = self.np_random.standard_normal(len(values)).tolist()
             values = [v + noise * e for v, e in zip(values, eps, strict=True)]
         # np.clip(obs, -high, high) (max, then min), then the float32 cast of astype
-        return np.array(
-            [
-                hi if v > hi else low if v < low else v
-                for v, hi, low in zip(values, self._obs_high_list, self._obs_low_list, strict=True)
-            ],
-            dtype=np.float32,
-        )
+        out = []
+        for v, hi, low in zip(values, self._obs_high_list, self._obs_low_list, strict=True):
+            out.append(hi if v > hi else low if v < low else v)
+        return np.array(out, dtype=np.float32)
 
     def _info(self, terms: dict[str, float]) -> dict[str, Any]:
         c = self.config.chord

@@ -130,6 +130,7 @@ class SingleRomCore:
         self._offsets = offsets.tolist()
         self._table_len = (self.max_steps + 1) * q + int(math.ceil(offsets.max())) + 2
         self._table: list[float] = []
+        self._table_bounds = (-1, -1.0, 0)  # last index, as a float, last interval's start
         self._table_array = np.zeros(self._table_len)
         outputs = tuple(model.outputs)
         self.n_taps = config.n_taps
@@ -200,6 +201,8 @@ class SingleRomCore:
         table = boundary_cells(gust, self.airspeed, self.solver_dt, self._table_len)
         self._table_array = table
         self._table = table.tolist()
+        last = len(self._table) - 1
+        self._table_bounds = (last, float(last), max(last - 1, 0))
         self.x = (self._gust_start_state * table[0])[None, :]
         self.y = np.zeros(self.y.shape)
         self._y_list = self.y.tolist()
@@ -210,9 +213,7 @@ class SingleRomCore:
     def _sample_sensors(self) -> list[float]:
         """Gust ``w_g/U`` at the leading edge and the preview points (``interpolate_cells``)."""
         table = self._table
-        last = len(table) - 1
-        top = float(last)
-        i_max = max(last - 1, 0)
+        last, top, i_max = self._table_bounds
         base = float(self.steps * self._q)
         out = []
         for off in self._offsets:
@@ -277,11 +278,19 @@ class SingleRomCore:
                 f"the airfoil reached the end of its episode ({self.max_steps} control steps); "
                 "call reset() before stepping it again"
             )
-        clipped = [min(max(v, -1.0), 1.0) for v in action]
-        if clipped != action:
-            self.clipped += 1
+        # clipped to [-1, 1] and scaled to the limits (loops: a comprehension's own frame costs
+        # more than its work for one or two surfaces on Python 3.11)
         limits = self.position_limits
-        self.commands = commands = [v * lim for v, lim in zip(clipped, limits, strict=True)]
+        commands = []
+        was_clipped = False
+        for v, lim in zip(action, limits, strict=True):
+            c = min(max(v, -1.0), 1.0)
+            if c != v:
+                was_clipped = True
+            commands.append(c * lim)
+        if was_clipped:
+            self.clipped += 1
+        self.commands = commands
         q = self._q
         # this step's inputs go into the current [x, u] buffer, the new state into the other
         xu, x, u, row = self._views[self._current]
@@ -320,7 +329,10 @@ class SingleRomCore:
                 row[col + i] = p
             new.append(p)
         control_dt = self.control_dt
-        self.rates = [(p1 - p0) / control_dt for p0, p1 in zip(start, new, strict=True)]
+        rates = []
+        for p0, p1 in zip(start, new, strict=True):
+            rates.append((p1 - p0) / control_dt)
+        self.rates = rates
         self.positions = new
         self.position_hits += pos_hit
         self.rate_hits += rate_hit
@@ -445,10 +457,7 @@ class SingleRomCore:
             values = [v + noise * e for v, e in zip(values, eps, strict=True)]
         # np.clip(obs, -high, high) (finite values: max then min), then the float32 cast
         # that astype applies (the same C cast of each double)
-        return np.array(
-            [
-                hi if v > hi else low if v < low else v
-                for v, hi, low in zip(values, self._high_list, self._low_list, strict=True)
-            ],
-            dtype=np.float32,
-        )
+        out = []
+        for v, hi, low in zip(values, self._high_list, self._low_list, strict=True):
+            out.append(hi if v > hi else low if v < low else v)
+        return np.array(out, dtype=np.float32)

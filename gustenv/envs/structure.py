@@ -135,6 +135,9 @@ class StructureView:
         h = xi * b
         h_acc = xi_acc * b * w * w
         a_acc = alpha_acc * w * w
+        up = []
+        for arm in self._arm_list:
+            up.append(-(h_acc + arm * a_acc))
         return {
             "plunge": h,
             "pitch": alpha,
@@ -146,13 +149,15 @@ class StructureView:
             "torsion_per_span": self.k_alpha * alpha,
             "bending_coefficient": self.bending_coefficient * h,
             "torsion_coefficient": self.torsion_coefficient * alpha,
-            "acceleration_up": [-(h_acc + arm * a_acc) for arm in self._arm_list],
+            "acceleration_up": up,
         }
 
     def observation_scalars(self, scalars: dict) -> list[float]:
         """:meth:`observation` of ONE section from :meth:`scalars`, as a list of floats
         (the same divisions)."""
-        out = [v / ACCELERATION_SCALE for v in scalars["acceleration_up"]]
+        out = []
+        for v in scalars["acceleration_up"]:
+            out.append(v / ACCELERATION_SCALE)
         out.append(scalars["plunge"] / (PLUNGE_SCALE * self.semichord))
         out.append(scalars["pitch"] / PITCH_SCALE)
         return out
