@@ -135,8 +135,9 @@ class CoupledSection:
     -----
     :meth:`step_unchecked` and :meth:`advance_unchecked` (the env's) use the coupling that the
     constructor (and every :meth:`step`) sets on :attr:`solver`
-    (:meth:`~gustenv.solver.CompressibleUVLM.set_coupling`); a solver coupled to another
-    structure in between is re-coupled by the next :meth:`step`.
+    (:meth:`~gustenv.solver.CompressibleUVLM.set_coupling`), unchecked: after coupling
+    :attr:`solver` to other matrices, take a :meth:`step` (or set the coupling again) before
+    the next unchecked one.
 
     Examples
     --------
