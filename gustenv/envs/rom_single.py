@@ -16,7 +16,9 @@ bit** (``tests/envs/test_bit_identity.py`` and the vector env's single-env equal
   ``numpy.exp`` also evaluates the rare rate-limited transition step;
 * ``x**2`` of the reward is ``x * x``, which is what numpy evaluates for an array squared;
 * the state-space update ``y = x C^T + u D^T``, ``x' = [x, u] [A^T; B^T]`` is the same numpy
-  expression on ``(1, n)`` rows of the same matrices (the same BLAS calls).
+  expression on ``(1, n)`` rows of the same matrices (the same BLAS calls), ``[x, u]`` held in
+  two preallocated rows, the product written into the other one's ``x`` (as ``RomCore``'s
+  double buffers).
 
 The reference for every formula is :mod:`gustenv.envs.rom_core` (and
 :func:`gustenv.kinematics.actuator.actuator_step_batch`, :func:`gustenv.envs.reward.reward_terms`,
@@ -26,6 +28,7 @@ The reference for every formula is :mod:`gustenv.envs.rom_core` (and
 from __future__ import annotations
 
 import math
+import operator
 
 import numpy as np
 
@@ -39,7 +42,7 @@ from gustenv.envs.reward import (
     air_data_values,
 )
 from gustenv.envs.rom_core import SURFACE_CHANNELS, observation_count, plant_model
-from gustenv.envs.structure import ACCELERATION_SCALE, PITCH_SCALE, PLUNGE_SCALE, StructureView
+from gustenv.envs.structure import StructureView
 from gustenv.gusts import GustField
 from gustenv.gusts.sampling import boundary_cells
 
@@ -110,6 +113,23 @@ class SingleRomCore:
         for tau in self.time_constants:
             safe_tau = np.array([tau if tau > 0.0 else 1.0])
             self._lag_decay.append(float(np.exp(-dt / safe_tau)[0]))
+        # r tau: the distance below which the lag alone moves the surface (the same product
+        # as _actuator's)
+        self._linear = [
+            r * tau for r, tau in zip(self.rate_limits, self.time_constants, strict=True)
+        ]
+        # per surface: its first input column, position limit, tau, rate limit, r tau, lag decay
+        self._surface_constants = list(
+            zip(
+                self._surface_start,
+                self.position_limits,
+                self.time_constants,
+                self.rate_limits,
+                self._linear,
+                self._lag_decay,
+                strict=True,
+            )
+        )
         # sensor offsets in solver-step boundaries (leading edge first), as RomCore's
         chords_per_boundary = self.solver_dt / self.seconds_per_chord
         offsets = np.concatenate([[0.0], np.asarray(config.preview_distances, float)])
@@ -117,6 +137,7 @@ class SingleRomCore:
         self._offsets = offsets.tolist()
         self._table_len = (self.max_steps + 1) * q + int(math.ceil(offsets.max())) + 2
         self._table: list[float] = []
+        self._table_bounds = (-1, -1.0, 0)  # last index, as a float, last interval's start
         self._table_array = np.zeros(self._table_len)
         outputs = tuple(model.outputs)
         self.n_taps = config.n_taps
@@ -125,11 +146,13 @@ class SingleRomCore:
         if self.structure is not None:
             self._state_cols = [outputs.index(n) for n in ("xi", "alpha", "xi_rate", "alpha_rate")]
             self._acc_cols = [outputs.index("xi_acc"), outputs.index("alpha_acc")]
-            self._arms = self.structure.arms.tolist()
+            self._state_of = operator.itemgetter(*self._state_cols)
+            self._acc_of = operator.itemgetter(*self._acc_cols)
         n_obs = observation_count(config)
         high = np.full(n_obs, OBS_BOUND)
         high[2 : 2 + 2 * len(self.surfaces)] = 1.0
         self._high_list = high.tolist()
+        self._low_list = [-v for v in self._high_list]
         self._gust_start_state = b[:, self._gust_cols.stop - 1].copy()
         # reward weights
         self._w = (
@@ -145,10 +168,30 @@ class SingleRomCore:
         self._air_data = air_data_values(config) if config.air_data else None
         self._cl_limit = config.cl_limit
         self.gust: GustField | None = None
-        self.x = np.zeros((1, a.shape[0]))
+        # the state and the step's inputs side by side, [x, u] (1, n_x + n_u), in two buffers:
+        # the product [x, u] [A^T; B^T] is written into the other one's x (no concatenation).
+        # The input columns that no surface and no gust writes stay 0, as in a fresh u.
+        self._nx = nx = a.shape[0]
+        self._buffers = [np.zeros((1, nx + self._n_inputs)) for _ in range(2)]
+        self._make_views()
+        self._current = 0
         self.y = np.zeros(c.shape[0])
         self._y_list = self.y.tolist()
         self.reset_state()
+
+    def _make_views(self) -> None:
+        """Per buffer: ``[x, u]``, its ``x`` and ``u`` parts and the row of ``u``."""
+        nx = self._nx
+        self._views = [(xu, xu[:, :nx], xu[:, nx:], xu[0, nx:]) for xu in self._buffers]
+
+    def __getstate__(self) -> dict:
+        state = self.__dict__.copy()
+        del state["_views"]  # views do not survive a copy as views; rebuilt from the buffers
+        return state
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._make_views()
 
     # ------------------------------------------------------------------ episodes
     def reset_state(self) -> None:
@@ -166,6 +209,8 @@ class SingleRomCore:
         table = boundary_cells(gust, self.airspeed, self.solver_dt, self._table_len)
         self._table_array = table
         self._table = table.tolist()
+        last = len(self._table) - 1
+        self._table_bounds = (last, float(last), max(last - 1, 0))
         self.x = (self._gust_start_state * table[0])[None, :]
         self.y = np.zeros(self.y.shape)
         self._y_list = self.y.tolist()
@@ -176,9 +221,7 @@ class SingleRomCore:
     def _sample_sensors(self) -> list[float]:
         """Gust ``w_g/U`` at the leading edge and the preview points (``interpolate_cells``)."""
         table = self._table
-        last = len(table) - 1
-        top = float(last)
-        i_max = max(last - 1, 0)
+        last, top, i_max = self._table_bounds
         base = float(self.steps * self._q)
         out = []
         for off in self._offsets:
@@ -243,44 +286,61 @@ class SingleRomCore:
                 f"the airfoil reached the end of its episode ({self.max_steps} control steps); "
                 "call reset() before stepping it again"
             )
-        clipped = [min(max(v, -1.0), 1.0) for v in action]
-        if clipped != action:
-            self.clipped += 1
+        # clipped to [-1, 1] and scaled to the limits (loops: a comprehension's own frame costs
+        # more than its work for one or two surfaces on Python 3.11)
         limits = self.position_limits
-        self.commands = commands = [v * lim for v, lim in zip(clipped, limits, strict=True)]
+        commands = []
+        was_clipped = False
+        for v, lim in zip(action, limits, strict=True):
+            c = min(max(v, -1.0), 1.0)
+            if c != v:
+                was_clipped = True
+            commands.append(c * lim)
+        if was_clipped:
+            self.clipped += 1
+        self.commands = commands
         q = self._q
-        u = np.zeros((1, self._n_inputs))
-        row = u[0]
+        # this step's inputs go into the current [x, u] buffer, the new state into the other
+        xu, x, u, row = self._views[self._current]
         pos_hit = rate_hit = False
         start = self.positions
+        dt = self.solver_dt
         new = []
         for j, p in enumerate(start):
             command = commands[j]
-            col = self._surface_start[j]
-            limit = limits[j]
+            col, limit, tau, r, linear, decay = self._surface_constants[j]
             # the command is held: its clipped value and the position limit flag are fixed
             target = min(max(command, -limit), limit)
             if abs(command) >= limit:
                 pos_hit = True
-            tau = self.time_constants[j]
-            r = self.rate_limits[j]
-            decay = self._lag_decay[j]
             for i in range(q):
                 error = target - p
-                if tau > 0.0 and error != 0.0 and abs(error) < r * tau:
+                distance = abs(error)
+                if tau > 0.0 and error != 0.0 and distance < linear:
                     # the lag without the rate limit (the common case), inline
-                    distance = abs(error)
                     if error >= 0.0:
                         p = target - distance * decay
                     else:
                         p = target - -1.0 * (distance * decay)
+                elif tau > 0.0 and error != 0.0 and (distance - linear) / r >= dt:
+                    # at the rate limit for the whole step (r is finite here: distance is
+                    # at least r tau), inline: _actuator's saturated branch
+                    remaining = distance - r * dt
+                    if error >= 0.0:
+                        p = target - remaining
+                    else:
+                        p = target - -1.0 * remaining
+                    rate_hit = True
                 else:
                     p, _, rate_lim = self._actuator(j, p, command)
                     rate_hit = rate_hit or rate_lim
                 row[col + i] = p
             new.append(p)
         control_dt = self.control_dt
-        self.rates = [(p1 - p0) / control_dt for p0, p1 in zip(start, new, strict=True)]
+        rates = []
+        for p0, p1 in zip(start, new, strict=True):
+            rates.append((p1 - p0) / control_dt)
+        self.rates = rates
         self.positions = new
         self.position_hits += pos_hit
         self.rate_hits += rate_hit
@@ -288,12 +348,21 @@ class SingleRomCore:
         row[self._gust_cols] = self._table_array[first : first + q]
         self.steps += 1
         self.sensor_values = self._sample_sensors()
-        x = self.x
         y = x @ self._ct + u @ self._dt
-        # np.hstack of two rows is this concatenate (the same array)
-        self.x = np.concatenate([x, u], axis=1) @ self._abt
+        # [x, u] [A^T; B^T] (np.hstack of the two rows, as before: the same product)
+        self._current = other = 1 - self._current
+        np.matmul(xu, self._abt, out=self._views[other][1])
         self.y = y[0]
         self._y_list = self.y.tolist()
+
+    @property
+    def x(self) -> np.ndarray:
+        """The model state after the last step, ``(1, n_x)`` (a view of the current buffer)."""
+        return self._views[self._current][1]
+
+    @x.setter
+    def x(self, value: np.ndarray) -> None:
+        self._views[self._current][1][...] = value
 
     # ------------------------------------------------------------------ outputs
     @property
@@ -338,37 +407,14 @@ class SingleRomCore:
         if s is None:
             return None
         y = self._y_list
-        xi, alpha, xi_rate, alpha_rate = (y[k] for k in self._state_cols)
-        xi_acc, alpha_acc = (y[k] for k in self._acc_cols)
-        b, w = s.semichord, s.rate_scale
-        h = xi * b
-        h_acc = xi_acc * b * w * w
-        a_acc = alpha_acc * w * w
-        return {
-            "plunge": h,
-            "pitch": alpha,
-            "plunge_rate": xi_rate * b * w,
-            "pitch_rate": alpha_rate * w,
-            "plunge_acceleration": h_acc,
-            "pitch_acceleration": a_acc,
-            "bending_per_span": s.k_h * h,
-            "torsion_per_span": s.k_alpha * alpha,
-            "bending_coefficient": s.bending_coefficient * h,
-            "torsion_coefficient": s.torsion_coefficient * alpha,
-            # -(h_acc + arm a_acc) per accelerometer, as a list (the env's info makes the array)
-            "acceleration_up": [-(h_acc + arm * a_acc) for arm in self._arms],
-        }
+        return s.scalars(self._state_of(y), self._acc_of(y))
 
     def end_flags(self, sq: dict | None) -> tuple[bool, bool]:
         """``(terminated, truncated)`` of the last step (``sq``: :meth:`structure_scalars`)."""
         limit = self._cl_limit
         terminated = limit is not None and abs(self._y_list[0]) > limit
-        if sq is not None:
-            s = self.structure
-            if s.max_plunge is not None and abs(sq["plunge"]) > s.max_plunge:
-                terminated = True
-            if s.max_pitch is not None and abs(sq["pitch"]) > s.max_pitch:
-                terminated = True
+        if sq is not None and self.structure.exceeded_scalars(sq):
+            terminated = True
         truncated = (not terminated) and self.steps >= self.max_steps
         return terminated, truncated
 
@@ -402,15 +448,17 @@ class SingleRomCore:
         """The scaled float32 observation (noise from ``rng``), as ``RomCore.observations``."""
         y = self._y_list
         values = [y[0] / CL_SCALE, y[1] / CM_SCALE]
-        values += [p / lim for p, lim in zip(self.positions, self.position_limits, strict=True)]
-        values += [r / lim for r, lim in zip(self.rates, self.rate_limits, strict=True)]
-        values += [v / UPWASH_SCALE for v in self.sensor_values[1:]]
+        for p, lim in zip(self.positions, self.position_limits, strict=True):
+            values.append(p / lim)
+        for r, lim in zip(self.rates, self.rate_limits, strict=True):
+            values.append(r / lim)
+        sensors = self.sensor_values
+        for k in range(1, len(sensors)):
+            values.append(sensors[k] / UPWASH_SCALE)
         if self.n_taps:
             values += (self.y[self._taps_cols] / DCP_SCALE).tolist()
         if sq is not None:
-            values += [v / ACCELERATION_SCALE for v in sq["acceleration_up"]]
-            values.append(sq["plunge"] / (PLUNGE_SCALE * self.structure.semichord))
-            values.append(sq["pitch"] / PITCH_SCALE)
+            values += self.structure.observation_scalars(sq)
         if self._air_data is not None:
             values += self._air_data
         noise = self._noise
@@ -420,10 +468,6 @@ class SingleRomCore:
         # np.clip(obs, -high, high) (finite values: max then min), then the float32 cast
         # that astype applies (the same C cast of each double)
         out = []
-        for v, hi in zip(values, self._high_list, strict=True):
-            if v > hi:
-                v = hi
-            elif v < -hi:
-                v = -hi
-            out.append(v)
+        for v, hi, low in zip(values, self._high_list, self._low_list, strict=True):
+            out.append(hi if v > hi else low if v < low else v)
         return np.array(out, dtype=np.float32)
