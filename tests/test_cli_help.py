@@ -145,7 +145,7 @@ def test_agent_scripts_show_their_defaults(script, call, capsys):
     text = " ".join(capsys.readouterr().out.split())
     defaults = {
         "train": ["(default: 0)", "(default: 10000)", "(default: 12)", "(default: cpu)"],
-        "evaluate": ["(default: cs25-1cos)", "(default: zero,pid,feedforward,lqg)"],
+        "evaluate": ["(default: cs25-1cos)", "(default: zero,pid,feedforward,lqg,mpc,oracle)"],
         "plot_curves": ["(default: learning_curves.png)", "(default: pid,lqg)"],
     }[script]
     for default in defaults:
