@@ -90,7 +90,13 @@ def validation_returns(run: Path, names: list[str], episodes: int) -> dict[str, 
         for mach in machs:
             config = dataclasses.replace(base, mach=mach, scenario_set="validation")
             env = GustAlleviationEnv(config)
-            controller = make_controller(name, config)
+            try:
+                controller = make_controller(name, config)
+            except (ValueError, RuntimeError) as exc:  # no admissible design (e.g. PID at flutter)
+                print(f"plot_curves.py: no {name} line at M = {mach:g}: {exc}", file=sys.stderr)
+                bar.update(episodes)
+                count = 0
+                break
             for i in range(episodes):
                 obs, _ = env.reset(seed=i, options={"scenario_index": i})
                 controller.reset()
@@ -102,7 +108,8 @@ def validation_returns(run: Path, names: list[str], episodes: int) -> dict[str, 
                     done = terminated or truncated
                 count += 1
                 bar.update()
-        out[name] = total / count
+        if count:
+            out[name] = total / count
     bar.close()
     return out
 

@@ -6,7 +6,7 @@
 # at 1.1 U_F, so shorter training episodes would end before the instability shows.
 gustenv/FlutterSuppression-v0:
   n_envs: 16
-  n_timesteps: !!float 5e5
+  n_timesteps: !!float 3e5  # the linear decay over 3e5 steps settles; 1e6 steps wandered (no seed held)
   policy: MlpPolicy
   # the observation has accelerations and strains but no rates: for an oscillating mode the
   # acceleration is in phase with the displacement, so a policy of one observation cannot

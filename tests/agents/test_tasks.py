@@ -166,7 +166,7 @@ def test_robustness_flies_the_policy_under_the_named_perturbations(tmp_path):
 
 @pytest.mark.parametrize(
     "name, suite",
-    [("ppo-aeroelastic-1m", "aeroelastic-smoke"), ("ppo-flutter-1m", "flutter-smoke")],
+    [("ppo-aeroelastic-1m", "aeroelastic-smoke"), ("ppo-flutter-300k", "flutter-smoke")],
 )
 def test_the_committed_elastic_reference_policies(tmp_path, name, suite):
     """Each elastic task's small committed PPO policy evaluates in one command and does its job:
@@ -186,3 +186,38 @@ def test_the_committed_elastic_reference_policies(tmp_path, name, suite):
         assert zero["terminated"].lower() == "true"  # the case is long enough to diverge
         assert policy["terminated"].lower() == "false"
         assert int(policy["steps"]) > int(zero["steps"])
+
+
+def test_robustness_table_pools_the_seeds(tmp_path, capsys):
+    table = _load("robustness_table")
+    path = tmp_path / "results.csv"
+    head = "case,controller,cost,failed,terminated,perturbation,diverged,actuator_cycling\n"
+    path.write_text(
+        head
+        + "a,uncontrolled,9,false,false,nominal,false,false\n"
+        + "a,lqg,2.0,false,false,nominal,false,false\n"
+        + "a,ppo-s0,1.0,false,false,nominal,false,false\n"
+        + "a,ppo-s1,3.0,false,false,nominal,false,true\n"
+        + "a,ppo-s0,5.0,false,true,delay-1,false,false\n"
+    )
+    assert table.main([str(path)]) == 0
+    out = capsys.readouterr().out
+    assert "| nominal | 2.000 (1/1) | 2.000 (1/2) |" in out  # (1 + 3) / 2; one cycling
+    assert "| delay-1 | n/a | 5.000 (0/1) |" in out
+    (tmp_path / "plain.csv").write_text("case,controller,cost\n")
+    assert table.main([str(tmp_path / "plain.csv")]) == 2
+
+
+def test_plot_curves_skips_a_reference_without_a_design(tmp_path, capsys):
+    """Beyond the flutter speed no PID meets the margins: the curve is drawn without it
+    (it was a traceback)."""
+    curves = _load("plot_curves")
+    out = tmp_path / "curves.png"
+    run = ROOT / "agents" / "reference" / "ppo-flutter-300k"
+    argv = [str(run), "--reference", "pid,lqg", "--episodes", "1", "--out", str(out)]
+    assert curves.main(argv) == 0
+    captured = capsys.readouterr()
+    assert (
+        "no pid line at M = 0.66" in captured.err and "lqg: mean validation return" in captured.out
+    )
+    assert out.is_file()
