@@ -59,8 +59,9 @@ from gustenv.envs.observation import ObservationChannels, sensor_noise_std
 
 __all__ = ["DomainRandomization", "DomainRandomizedEnv", "make_env"]
 
-#: inner envs (one per drawn flight condition and actuator) kept for reuse
-_CACHE_SIZE = 16
+#: inner envs (one per drawn flight condition and actuator) kept for reuse: ROM envs are small;
+#: a full-fidelity env holds its solver's history (up to MAX_EPISODE_MEMORY), so keep two
+_CACHE_SIZE = {"rom": 16, "full": 2}
 
 
 def _pair(name: str, value: Any, low: float, high: float, unit: str) -> tuple[float, float]:
@@ -271,7 +272,7 @@ class DomainRandomizedEnv(gym.Env):
         )
         env = self._inner_class(flown, render_mode=self.render_mode)
         self._envs[key] = env
-        while len(self._envs) > _CACHE_SIZE:
+        while len(self._envs) > _CACHE_SIZE[cfg.fidelity]:
             _, old = self._envs.popitem(last=False)
             old.close()
         return env
