@@ -532,10 +532,9 @@ def build_env_config(layers: list[tuple[str, dict[str, Any]]], env_id: str = ENV
     where = " + ".join(w for w, layer in layers if layer) or "defaults"
     preset = _preset(env_id)
     try:
-        if gusts:
-            base = preset(**settings)
+        if gusts:  # merged field by field into the preset's distribution
             settings["gusts"] = dataclasses.replace(
-                base.gusts, **{k: _tuples(v) for k, v in gusts.items()}
+                preset().gusts, **{k: _tuples(v) for k, v in gusts.items()}
             )
         config = preset(**settings)
         assert isinstance(config, GustEnvConfig)

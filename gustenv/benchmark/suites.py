@@ -652,27 +652,28 @@ def flutter_suppression_suite(
     list of BenchmarkCase
         One case per factor of :data:`FLUTTER_SPEED_FACTORS`.
     """
-    from gustenv.envs.presets import REFERENCE_FLUTTER_MACH, flutter_suppression_config
+    from gustenv.envs.presets import flutter_suppression_config
 
     base = _elastic_base(flutter_suppression_config, config_overrides)
-    cases = []
-    for factor in FLUTTER_SPEED_FACTORS:
-        cfg = replace(
-            _with_mach(base, round(factor * REFERENCE_FLUTTER_MACH, 6)),
-            episode_duration=FLUTTER_DURATION,
-        )
-        gust = _turbulence(cfg, FLUTTER_TURBULENCE_FRACTION, FLUTTER_TURBULENCE_SEED)
-        cases.append(
-            BenchmarkCase(
-                name=f"flutter {factor:g} U_F M={cfg.mach:g}",
-                config=cfg,
-                gust=gust,
-                family="vonkarman",
-                amplitude=gust.intensity,
-                seed=FLUTTER_TURBULENCE_SEED,
-            )
-        )
-    return cases
+    return [_flutter_case(base, f, FLUTTER_DURATION, "flutter") for f in FLUTTER_SPEED_FACTORS]
+
+
+def _flutter_case(base: GustEnvConfig, factor: float, duration: float, label: str):
+    """The section at ``factor`` U_F (same altitude) in the flutter suites' turbulence."""
+    from gustenv.envs.presets import REFERENCE_FLUTTER_MACH
+
+    cfg = replace(
+        _with_mach(base, round(factor * REFERENCE_FLUTTER_MACH, 6)), episode_duration=duration
+    )
+    gust = _turbulence(cfg, FLUTTER_TURBULENCE_FRACTION, FLUTTER_TURBULENCE_SEED)
+    return BenchmarkCase(
+        name=f"{label} {factor:g} U_F M={cfg.mach:g}",
+        config=cfg,
+        gust=gust,
+        family="vonkarman",
+        amplitude=gust.intensity,
+        seed=FLUTTER_TURBULENCE_SEED,
+    )
 
 
 def aeroelastic_smoke_suite(
@@ -725,24 +726,10 @@ def flutter_smoke_suite(
         The case, :data:`FLUTTER_SMOKE_DURATION` s (about 1590 control steps); the open loop
         reaches a limit after about 1090 of them.
     """
-    from gustenv.envs.presets import REFERENCE_FLUTTER_MACH, flutter_suppression_config
+    from gustenv.envs.presets import flutter_suppression_config
 
     base = _elastic_base(flutter_suppression_config, config_overrides)
-    cfg = replace(
-        _with_mach(base, round(FLUTTER_SMOKE_FACTOR * REFERENCE_FLUTTER_MACH, 6)),
-        episode_duration=FLUTTER_SMOKE_DURATION,
-    )
-    gust = _turbulence(cfg, FLUTTER_TURBULENCE_FRACTION, FLUTTER_TURBULENCE_SEED)
-    return [
-        BenchmarkCase(
-            name=f"flutter smoke {FLUTTER_SMOKE_FACTOR:g} U_F M={cfg.mach:g}",
-            config=cfg,
-            gust=gust,
-            family="vonkarman",
-            amplitude=gust.intensity,
-            seed=FLUTTER_TURBULENCE_SEED,
-        )
-    ]
+    return [_flutter_case(base, FLUTTER_SMOKE_FACTOR, FLUTTER_SMOKE_DURATION, "flutter smoke")]
 
 
 def robustness_suite(config_overrides: Mapping[str, Any] | None = None) -> list[BenchmarkCase]:
