@@ -155,6 +155,33 @@ def augmented_loads(plant, preview: int) -> np.ndarray:
     )
 
 
+def augmented_kinetic(plant, preview: int) -> np.ndarray:
+    """The kinetic load coefficients (:attr:`Plant.C_kinetic`) on the augmented state.
+
+    Parameters
+    ----------
+    plant : Plant
+        The linear plant.
+    preview : int
+        ``P`` of :func:`augmented_system` [samples], >= 0.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``Ck`` with kinetic loads ``= Ck z``, shape ``(2, n_z)`` on the elastic section
+        (plunge, pitch), ``(0, n_z)`` on the clamped airfoil.
+    """
+    return _register_outputs(
+        plant,
+        preview,
+        plant.C_kinetic,
+        plant.D_kinetic_pos,
+        plant.D_kinetic_rate,
+        plant.D_kinetic_gust,
+        plant.D_kinetic_gust_next,
+    )
+
+
 def with_integral(az, bz, cy):
     """The augmented model with the lift integral ``s_{k+1} = s_k + c_l(z_k)`` appended.
 

@@ -112,6 +112,11 @@ class Plant:
         LQ weights of the squared loads, ``(2,)``: ``(1 / 0.03^2, 0.1 / CM_SCALE^2)`` on the
         clamped airfoil; on the elastic section ``(1, rho (CL_SCALE / CM_SCALE)^2) / 0.03^2``
         with ``rho = reward_torsion / reward_bending``, the reward's ratio.
+    C_kinetic, D_kinetic_pos, D_kinetic_rate, D_kinetic_gust, D_kinetic_gust_next : numpy.ndarray
+        The same for the kinetic load coefficients of the reward's "kinetic" term
+        (:meth:`gustenv.envs.structure.StructureView.kinetic_loads`), ``m omega_h h_dot / (q
+        c)`` and ``I_alpha omega_alpha alpha_dot / (q c^2)``: two rows on the elastic
+        section, none (shape ``(0, ...)``) on the clamped airfoil.
     input_names, output_names : tuple of str
         The actuated surfaces (columns of ``B_pos``) and the measured outputs (rows of ``C``).
     load_names : tuple of str
@@ -145,6 +150,8 @@ class Plant:
         meas = np.zeros((2, c.shape[0]))
         meas[0, 0] = meas[1, 1] = 1.0
         load_index, load_scale = 0, None
+        # the kinetic loads of the reward's "kinetic" term (elastic section; none clamped)
+        kinetic = np.zeros((0, c.shape[0]))
         if config.structure is None:
             self.load_names = ("cl", "cm")
             loads = meas
@@ -157,6 +164,14 @@ class Plant:
             loads = np.zeros((2, c.shape[0]))
             loads[0, outputs.index("xi")] = -view.bending_coefficient * view.semichord
             loads[1, outputs.index("alpha")] = view.torsion_coefficient
+            # h_dot = xi' b U / c [m/s], alpha_dot = alpha' U / c [rad/s] (primes per chord)
+            kinetic = np.zeros((2, c.shape[0]))
+            kinetic[0, outputs.index("xi_rate")] = (
+                view.plunge_kinetic_coefficient * view.semichord * view.rate_scale
+            )
+            kinetic[1, outputs.index("alpha_rate")] = (
+                view.pitch_kinetic_coefficient * view.rate_scale
+            )
             # the plunge strain h / (PLUNGE_SCALE b), second to last entry of the observation
             load_index = observation_count(config) - 2
             load_scale = -view.bending_coefficient * PLUNGE_SCALE * view.semichord
@@ -171,6 +186,7 @@ class Plant:
             self.load_weights = np.array([1.0 / 0.03**2, 0.1 / CM_SCALE**2])
         self.A, self.C = a, meas @ c
         self.C_load = loads @ c
+        self.C_kinetic = kinetic @ c
         self.surfaces = config.surfaces
         self.input_names = tuple(self.surfaces)
         self.n_act = len(self.surfaces)
@@ -212,6 +228,7 @@ class Plant:
         d_pos, d_rate = np.stack(d_pos, axis=1), np.stack(d_rate, axis=1)
         self.D_pos, self.D_rate = meas @ d_pos, meas @ d_rate
         self.D_load_pos, self.D_load_rate = loads @ d_pos, loads @ d_rate
+        self.D_kinetic_pos, self.D_kinetic_rate = kinetic @ d_pos, kinetic @ d_rate
         chords_per_sample = self.T / self.spc
         # The gust cells of period k lie between the samples w_{k-1} and w_k (the leading edge
         # at the ends of the period). The design model's register holds w_k .. w_{k+P}: with a
@@ -227,6 +244,7 @@ class Plant:
         d_gust, d_gust_next = d[:, g] @ (1.0 - frac), d[:, g] @ frac
         self.D_gust, self.D_gust_next = meas @ d_gust, meas @ d_gust_next
         self.D_load_gust, self.D_load_gust_next = loads @ d_gust, loads @ d_gust_next
+        self.D_kinetic_gust, self.D_kinetic_gust_next = kinetic @ d_gust, kinetic @ d_gust_next
         self.layout = ObservationLayout(
             n_act=self.n_act,
             preview_offsets=np.asarray(config.preview_distances, float) / chords_per_sample,

@@ -42,6 +42,7 @@ import scipy.optimize as so
 from .constrained import ConstrainedPreviewLQ
 from .controllers import LQGController, PIDController, PreviewFeedforward, ZeroController
 from .design import (
+    augmented_kinetic,
     augmented_loads,
     augmented_system,
     design_estimator,
@@ -572,7 +573,9 @@ def mpc_weights(config, effort_scale: float = 1.0) -> dict[str, float]:
     CL_SCALE)^2 + reward_cm (c_m / CM_SCALE)^2 + reward_effort sum (p / p_max)^2 +
     reward_rate sum (rate / rate_max)^2`` and, with an elastic section, ``reward_bending
     (B / CL_SCALE)^2 + reward_torsion (Tq / CM_SCALE)^2`` (``B = K_h h / (q c)``, ``Tq =
-    K_alpha alpha / (q c^2)``).
+    K_alpha alpha / (q c^2)``) ``+ reward_kinetic ((Kh / CL_SCALE)^2 + (Ka / CM_SCALE)^2)``
+    (the kinetic loads ``Kh = m omega_h h_dot / (q c)``, ``Ka = I_alpha omega_alpha alpha_dot
+    / (q c^2)``).
 
     Parameters
     ----------
@@ -584,7 +587,8 @@ def mpc_weights(config, effort_scale: float = 1.0) -> dict[str, float]:
     Returns
     -------
     dict
-        ``cl``, ``cm``, ``bending``, ``torsion`` [per unit of the squared load],
+        ``cl``, ``cm``, ``bending``, ``torsion``, ``kinetic_plunge``, ``kinetic_pitch`` [per
+        unit of the squared load],
         ``effort`` [per (p / p_max)^2], ``rate`` [per (rate / rate_max)^2].
     """
     from gustenv.envs.reward import CL_SCALE, CM_SCALE
@@ -596,6 +600,8 @@ def mpc_weights(config, effort_scale: float = 1.0) -> dict[str, float]:
         "cm": config.reward_cm / CM_SCALE**2,
         "bending": config.reward_bending / CL_SCALE**2 if structure else 0.0,
         "torsion": config.reward_torsion / CM_SCALE**2 if structure else 0.0,
+        "kinetic_plunge": config.reward_kinetic / CL_SCALE**2 if structure else 0.0,
+        "kinetic_pitch": config.reward_kinetic / CM_SCALE**2 if structure else 0.0,
         "effort": config.reward_effort * float(effort_scale),
         "rate": config.reward_rate * float(effort_scale),
     }
@@ -670,6 +676,9 @@ def design_mpc(
     q = cy.T @ np.diag([w["cl"], w["cm"]]) @ cy
     if config.structure is not None:  # cy_load: upward bending (sign irrelevant) and torsion
         q = q + cy_load.T @ np.diag([w["bending"], w["torsion"]]) @ cy_load
+        if w["kinetic_plunge"] > 0.0:  # the reward's kinetic term
+            cy_kin = augmented_kinetic(plant, preview)
+            q = q + cy_kin.T @ np.diag([w["kinetic_plunge"], w["kinetic_pitch"]]) @ cy_kin
     sel_p = np.zeros((na, nz))
     sel_p[:, ip:iq] = np.diag(1.0 / plant.limits)
     sel_r = np.zeros((na, nz))

@@ -397,6 +397,15 @@ class GustEnvConfig:
         Weights, >= 0, of the squared bending and torsion load coefficients
         ``K_h h / (q c)`` and ``K_alpha alpha / (q c^2)`` (scaled like c_l and c_m) in the
         reward; their terms are 0 without a structure [-].
+    reward_kinetic : float, optional
+        Weight, >= 0, of the kinetic energy of the section in the reward (default 0: none; 1 in
+        ``FlutterSuppression-v0``): the term ``-reward_kinetic ((m omega_h h_dot / (q c)) ^ 2 +
+        (I_alpha omega_alpha alpha_dot / (0.25 q c^2)) ^ 2)``, the squared "kinetic loads" that
+        equal the spring loads' amplitudes in a free oscillation of each degree of freedom. With
+        ``reward_kinetic = reward_bending = reward_torsion`` the structural terms price the
+        energy of each degree of freedom, ``(K_h h^2 + m h_dot^2)`` and ``(K_alpha alpha^2 +
+        I_alpha alpha_dot^2)``, each weighted as its load (the inertial coupling ``S_alpha
+        h_dot alpha_dot`` is not priced) [-]. Needs a structure if > 0.
     accelerometers : tuple of float, optional
         Chord stations ``x/c`` of the vertical accelerometers in the observation with a
         structure, 1 to 4 entries in [0, 1] [-].
@@ -450,6 +459,7 @@ class GustEnvConfig:
     structure: TypicalSection | None = None
     reward_bending: float = 1.0
     reward_torsion: float = 1.0
+    reward_kinetic: float = 0.0
     accelerometers: tuple[float, ...] = (0.1, 0.9)
     max_plunge: float | None = None
     max_pitch_deg: float | None = None
@@ -528,6 +538,7 @@ class GustEnvConfig:
             "termination_penalty",
             "reward_bending",
             "reward_torsion",
+            "reward_kinetic",
         ):
             s(self, name, _nonnegative(name, getattr(self, name)))
         self._check_structure()
@@ -573,6 +584,11 @@ class GustEnvConfig:
             for name in ("max_plunge", "max_pitch_deg"):
                 if getattr(self, name) is not None:
                     raise ValueError(f"{name} needs a structure (the elastic section), got None")
+            if self.reward_kinetic > 0.0:
+                raise ValueError(
+                    f"reward_kinetic must be 0 without a structure (it prices the elastic "
+                    f"section's kinetic energy), got {self.reward_kinetic!r}"
+                )
             return
         if not isinstance(sec, TypicalSection):
             raise _fail("structure", "None or a gustenv.aeroelastic.TypicalSection", sec)

@@ -289,7 +289,11 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
     `info["reward_terms"]` ("cl", "cm", "effort", "rate", "termination"), and sum to the reward.
     With a `structure` two terms are added, "bending" `-w_bending (K_h h / (q c))^2` and
     "torsion" `-w_torsion (K_alpha alpha / (0.25 q c^2))^2` (weights `reward_bending`,
-    `reward_torsion`): the squared spring loads, i.e. the strain energy of each spring.
+    `reward_torsion`): the squared spring loads, i.e. the strain energy of each spring. With
+    `reward_kinetic > 0` (1 in `FlutterSuppression-v0`) the term "kinetic"
+    `-w_kinetic ((m omega_h h_dot / (q c))^2 + (I_alpha omega_alpha alpha_dot / (0.25 q c^2))^2)`
+    prices the kinetic energy alike, so that with equal weights the structural terms price
+    the energy of each degree of freedom (`gustenv.envs.structure`).
 
     ## Starting State
 
@@ -926,6 +930,10 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
             torsion = sq["torsion_coefficient"]
             terms["bending"] = -cfg.reward_bending * (bending / CL_SCALE) ** 2
             terms["torsion"] = -cfg.reward_torsion * (torsion / CM_SCALE) ** 2
+            if cfg.reward_kinetic > 0.0:
+                plunge, pitch = self._struct.kinetic_loads(sq)
+                plunge, pitch = plunge / CL_SCALE, pitch / CM_SCALE
+                terms["kinetic"] = -cfg.reward_kinetic * (plunge * plunge + pitch * pitch)
         terms["termination"] = -cfg.termination_penalty if terminated else 0.0
         return {k: float(v) for k, v in terms.items()}
 

@@ -123,7 +123,10 @@ def flutter_suppression_config(**overrides: Any) -> GustEnvConfig:
     reference section, where the open loop is unstable. The disturbance is light
     von Karman turbulence (2 % to 5 % of the CS-25 design intensity); the episode (3 s)
     ends (``termination_penalty`` 10) when ``|h| > 0.3 m`` or ``|alpha| > 5 deg``. The reward
-    weighs the bending and torsion load coefficients and the flap effort and rate.
+    prices the structural energy, i.e. the squared bending and torsion load coefficients and
+    the squared kinetic loads (``reward_kinetic = 1``: with the equal bending and torsion
+    weights, the energy of each degree of freedom weighted as its load), and the flap effort
+    and rate.
 
     Parameters
     ----------
@@ -143,6 +146,7 @@ def flutter_suppression_config(**overrides: Any) -> GustEnvConfig:
         "reward_cm": 0.0,
         "reward_bending": 1.0,
         "reward_torsion": 1.0,
+        "reward_kinetic": 1.0,
         "gusts": GustDistribution(families=("vonkarman",), turbulence_fraction=(0.02, 0.05)),
         "episode_duration": 3.0,
         "max_plunge": 0.3,

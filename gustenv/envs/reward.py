@@ -61,7 +61,9 @@ def air_data_values(config) -> list[float]:
     ]
 
 
-def reward_terms(config, cl, cm, positions, rates, terminated, bending=None, torsion=None):
+def reward_terms(
+    config, cl, cm, positions, rates, terminated, bending=None, torsion=None, kinetic=None
+):
     """The env's reward terms (see the Rewards section of :class:`GustAlleviationEnv`).
 
     Parameters
@@ -79,12 +81,18 @@ def reward_terms(config, cl, cm, positions, rates, terminated, bending=None, tor
         With an elastic section: the bending and torsion load coefficients ``K_h h / (q c)``
         and ``K_alpha alpha / (q c^2)`` [-], ``(...)``, scaled like ``c_l`` and ``c_m``; None
         (the clamped airfoil): no such terms.
+    kinetic : tuple of (float or numpy.ndarray), optional
+        With an elastic section and ``reward_kinetic > 0``: the plunge and pitch kinetic load
+        coefficients ``m omega_h h_dot / (q c)`` and ``I_alpha omega_alpha alpha_dot / (q
+        c^2)`` [-] (:meth:`~gustenv.envs.structure.StructureView.kinetic_loads`), each
+        ``(...)``, scaled like the bending and torsion coefficients.
 
     Returns
     -------
     dict
         ``"cl"``, ``"cm"``, ``"effort"``, ``"rate"``, (with a structure) ``"bending"``,
-        ``"torsion"``, and ``"termination"``, each ``(...)``; their sum is the reward.
+        ``"torsion"``, (with ``kinetic``) ``"kinetic"``, and ``"termination"``, each ``(...)``;
+        their sum is the reward.
     """
     terms = {
         "cl": -config.reward_cl * (cl / CL_SCALE) ** 2,
@@ -95,5 +103,8 @@ def reward_terms(config, cl, cm, positions, rates, terminated, bending=None, tor
     if bending is not None:
         terms["bending"] = -config.reward_bending * (bending / CL_SCALE) ** 2
         terms["torsion"] = -config.reward_torsion * (torsion / CM_SCALE) ** 2
+    if kinetic is not None:
+        plunge, pitch = kinetic[0] / CL_SCALE, kinetic[1] / CM_SCALE
+        terms["kinetic"] = -config.reward_kinetic * (plunge * plunge + pitch * pitch)
     terms["termination"] = np.where(terminated, -config.termination_penalty, 0.0)
     return terms

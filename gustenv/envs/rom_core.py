@@ -513,7 +513,14 @@ class RomCore:
             terminated,
             None if sq is None else sq["bending_coefficient"],
             None if sq is None else sq["torsion_coefficient"],
+            self._kinetic_loads(sq),
         )
+
+    def _kinetic_loads(self, sq):
+        """The kinetic load coefficients of the reward (``reward_kinetic > 0``), or None."""
+        if sq is None or not self.config.reward_kinetic > 0.0:
+            return None
+        return self.structure.kinetic_loads(sq)
 
     def end_flags(self) -> tuple[np.ndarray, np.ndarray]:
         """``(terminated, truncated)``, each ``(N,)`` bool."""

@@ -164,6 +164,8 @@ class SingleRomCore:
             -config.reward_torsion,
             -config.termination_penalty,
         )
+        # the kinetic term's weight, when the reward has it (reward_kinetic > 0)
+        self._w_kinetic = -config.reward_kinetic if config.reward_kinetic > 0.0 else None
         self._noise = config.observation_noise
         self._air_data = air_data_values(config) if config.air_data else None
         self._cl_limit = config.cl_limit
@@ -441,6 +443,10 @@ class SingleRomCore:
             torsion = sq["torsion_coefficient"] / CM_SCALE
             terms["bending"] = w_bending * (bending * bending)
             terms["torsion"] = w_torsion * (torsion * torsion)
+            if self._w_kinetic is not None:
+                plunge, pitch = self.structure.kinetic_loads(sq)
+                plunge, pitch = plunge / CL_SCALE, pitch / CM_SCALE
+                terms["kinetic"] = self._w_kinetic * (plunge * plunge + pitch * pitch)
         terms["termination"] = w_end if terminated else 0.0
         return terms
 

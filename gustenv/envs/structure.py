@@ -13,7 +13,14 @@ Both fidelities describe the section at the end of each control step by its stat
   ``-(h'' + (x - x_ea) alpha'')`` [m/s^2]) and the bending and torsion strains, i.e. ``h`` and
   ``alpha``, each scaled to order 1 (:data:`ACCELERATION_SCALE`, :data:`PLUNGE_SCALE`,
   :data:`PITCH_SCALE`);
-* the reward terms of the structural loads (:func:`gustenv.envs.reward.reward_terms`).
+* the reward terms of the structural loads (:func:`gustenv.envs.reward.reward_terms`), and of
+  the kinetic energy through the "kinetic loads" ``m omega_h h_dot`` [N/m] and ``I_alpha
+  omega_alpha alpha_dot`` [N m/m] (:meth:`StructureView.kinetic_loads`): in a free oscillation
+  of one degree of freedom at its natural frequency ``omega`` the amplitude of ``m omega
+  h_dot`` is that of the spring force ``K h = m omega^2 h``, so the sum of the squared spring
+  and kinetic loads is ``2 m omega^2`` times the energy ``K h^2 / 2 + m h_dot^2 / 2`` of that
+  degree of freedom at every instant (Bisplinghoff, Ashley & Halfman, *Aeroelasticity*, 1955,
+  Sec. 2-4, for the section's energies).
 """
 
 from __future__ import annotations
@@ -61,6 +68,12 @@ class StructureView:
         q = flight.dynamic_pressure
         self.bending_coefficient = self.k_h / (q * config.chord)  # per m of plunge
         self.torsion_coefficient = self.k_alpha / (q * config.chord**2)  # per rad
+        # the kinetic loads m omega_h h_dot and I_alpha omega_alpha alpha_dot, as coefficients
+        # (config.reward_kinetic): per m/s of plunge rate and per rad/s of pitch rate
+        omega_h = sec.frequency_ratio * omega_a
+        inertia = mass * (sec.radius_of_gyration * sec.semichord) ** 2  # I_alpha [kg m^2/m]
+        self.plunge_kinetic_coefficient = mass * omega_h / (q * config.chord)
+        self.pitch_kinetic_coefficient = inertia * omega_a / (q * config.chord**2)
         # accelerometer arms from the elastic axis [m]
         x_ea = sec.elastic_axis_chord * config.chord
         self.arms = np.asarray(config.accelerometers, float) * config.chord - x_ea
@@ -107,6 +120,26 @@ class StructureView:
             "torsion_coefficient": self.torsion_coefficient * alpha,
             "acceleration_up": -(h_acc[:, None] + self.arms[None, :] * a_acc[:, None]),
         }
+
+    def kinetic_loads(self, quantities: dict) -> tuple:
+        """The kinetic loads as coefficients, ``m omega_h h_dot / (q c)`` and ``I_alpha
+        omega_alpha alpha_dot / (q c^2)`` [-], from :meth:`quantities` (arrays ``(N,)``) or
+        :meth:`scalars` (floats); scaled like the bending and torsion coefficients.
+
+        Parameters
+        ----------
+        quantities : dict
+            With ``plunge_rate`` [m/s] and ``pitch_rate`` [rad/s].
+
+        Returns
+        -------
+        tuple
+            ``(plunge, pitch)`` kinetic load coefficients [-].
+        """
+        return (
+            self.plunge_kinetic_coefficient * quantities["plunge_rate"],
+            self.pitch_kinetic_coefficient * quantities["pitch_rate"],
+        )
 
     def scalars(
         self, state: Sequence[float], acceleration: Sequence[float]

@@ -150,7 +150,9 @@ def cases() -> list[dict[str, Any]]:
         {
             "name": "rom-flutter-limits",
             "id": FLUTTER_ID,
-            "kwargs": {"max_plunge": 0.002, "max_pitch_deg": 0.2, "n_taps": 2},
+            # recorded before the preset priced the kinetic energy (reward_kinetic = 1 since):
+            # the stepping is what this case checks, with the reward of its recording
+            "kwargs": {"max_plunge": 0.002, "max_pitch_deg": 0.2, "n_taps": 2, "reward_kinetic": 0.0},
             "episodes": [({"seed": 1}, "limits", 2000), ({}, "bang", 300)],
         }
     )
