@@ -106,6 +106,7 @@ env_config:
     mass_per_span: 150.0
   reward_bending: 1.0
   reward_torsion: 1.0
+  reward_kinetic: 1.0
   accelerometers:
   - 0.1
   - 0.9
@@ -127,4 +128,4 @@ versions:
   stable_baselines3: 2.9.2
   torch: 2.13.0+cpu
   numpy: 2.4.6
-train_wall_time_s: 52.343
+train_wall_time_s: 62.556
