@@ -36,7 +36,11 @@ a chunk of ``Pendulum-v1`` steps (at least 200), and the best chunk of each give
 both come from the same seconds. The ratios are of CPU time per step (``time.thread_time``:
 the envs' own cost, without the time slices that a busy machine gives other processes);
 the wall-time ratio follows in parentheses (and ``single_vs_pendulum_wall`` for the default
-env). The last line printed is ``vector_steps_per_s <N>`` (native env, 4096 sub-environments).
+env). The elastic env is timed twice at 4096: on its coupled ROM reduced by balanced truncation
+(the default, ``reduction_tolerance``) and on the unreduced one; ``elastic_states`` gives the two
+state counts and ``elastic_reduced_vs_unreduced`` the ratio of their steps/s. The last lines
+printed are ``vector_steps_per_s_elastic <N>`` and ``vector_steps_per_s <N>`` (native envs,
+4096 sub-environments).
 """
 
 from __future__ import annotations
@@ -203,6 +207,7 @@ def _vector_with_gemm(env, steps: int) -> dict:
     core = env.core
     row = time_vector(env, steps)
     row["gemm_s"] = time_gemm(core, steps)
+    row["states"] = core.x.shape[1]
     return row
 
 
@@ -242,6 +247,9 @@ def throughput(steps: int) -> list[tuple[str, dict]]:
         rows.append(("native vector env (rom)", _vector_with_gemm(env, steps)))
     elastic = make_aeroelastic_vector_env(4096)
     rows.append(("native vector env, elastic (rom)", _vector_with_gemm(elastic, steps)))
+    # the same env on the unreduced coupled ROM (reduction_tolerance=None), for the ratio
+    unreduced = make_aeroelastic_vector_env(4096, reduction_tolerance=None)
+    rows.append(("  ... unreduced coupled ROM", _vector_with_gemm(unreduced, steps)))
     for name, _, env_id in SINGLE_FULL:
         rows.append((name, time_single(max(20, steps // 4), "full", env_id=env_id)))
     return rows
@@ -414,6 +422,15 @@ def main(argv: list[str] | None = None) -> int:
         print(f"overhead_vs_gemm {label} {4096 / r['rate'] / r['gemm_s']:.2f}")
         # what the bare products alone allow: the ceiling of the env's steps/s at 4096
         print(f"gemm_bound_steps_per_s {label} {4096 / r['gemm_s']:.0f}")
+    elastic = rates[("native vector env, elastic (rom)", 4096)]
+    unreduced = rates[("  ... unreduced coupled ROM", 4096)]
+    states = {name: r["states"] for name, r in rows if "states" in r}
+    print(
+        f"elastic_states {states['native vector env, elastic (rom)']} "
+        f"(unreduced {states['  ... unreduced coupled ROM']})"
+    )
+    print(f"elastic_reduced_vs_unreduced {elastic / unreduced:.2f}")
+    print(f"vector_steps_per_s_elastic {int(round(elastic))}")
     print(f"vector_steps_per_s {int(round(native))}")
     return 0
 

@@ -15,9 +15,13 @@ def test_env_benchmark_throughput_part_prints_its_ratios():
     lines = proc.stdout.splitlines()
     for prefix in ("ratio native4096/sync16 ", "single_vs_pendulum ", "overhead_vs_gemm rigid ",
                    "overhead_vs_gemm elastic ", "gemm_bound_steps_per_s rigid ",
-                   "gemm_bound_steps_per_s elastic ", "vector_steps_per_s "):  # fmt: skip
+                   "gemm_bound_steps_per_s elastic ", "elastic_reduced_vs_unreduced ",
+                   "vector_steps_per_s_elastic ", "vector_steps_per_s "):  # fmt: skip
         (line,) = [x for x in lines if x.startswith(prefix)]
         assert float(line.split()[-1]) > 0.0, line
+    (states,) = [x for x in lines if x.startswith("elastic_states ")]
+    reduced, unreduced = int(states.split()[1]), int(states.split()[3].rstrip(")"))
+    assert reduced < unreduced
     assert lines[-1].startswith("vector_steps_per_s ")
 
 

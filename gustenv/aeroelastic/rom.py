@@ -96,6 +96,8 @@ class CoupledModel:
         External input channels, each a block of ``steps_per_sample`` boundary values.
     steps_per_sample : int
         Solver steps per sample [-].
+    reduction : gustenv.rom.reduction.Reduction or None
+        The balanced truncation that made this model (:meth:`reduced`), None if none.
     """
 
     system: ss.dlti
@@ -105,6 +107,7 @@ class CoupledModel:
     outputs: tuple
     channels: tuple = EXTERNAL_CHANNELS
     steps_per_sample: int = 1
+    reduction: object = None
 
     @property
     def matrices(self) -> tuple:
@@ -161,6 +164,38 @@ class CoupledModel:
             outputs=self.outputs,
             channels=self.channels,
             steps_per_sample=q,
+        )
+
+    def reduced(self, tolerance: float) -> CoupledModel:
+        """The model reduced by balanced truncation, its unstable part kept exactly.
+
+        :func:`gustenv.rom.reduction.balanced_truncation`: the smallest order whose error bound
+        (H-infinity norm of the error of every output, in units of that output's H2 norm) is at
+        most ``tolerance``. The outputs, inputs, feed-through and unstable eigenvalues are
+        those of this model; the states are no longer ``(x_aero, X)`` (the structure's state
+        is an output). What was done is in :attr:`reduction`.
+
+        Parameters
+        ----------
+        tolerance : float
+            > 0 [-].
+
+        Returns
+        -------
+        CoupledModel
+        """
+        from gustenv.rom.reduction import balanced_truncation
+
+        a_r, b_r, c_r, d_r, info = balanced_truncation(*self.matrices, tolerance)
+        return CoupledModel(
+            system=ss.dlti(a_r, b_r, c_r, d_r, dt=self.system.dt),
+            section=self.section,
+            speed_index=self.speed_index,
+            aero=self.aero,
+            outputs=self.outputs,
+            channels=self.channels,
+            steps_per_sample=self.steps_per_sample,
+            reduction=info,
         )
 
     def output_index(self, name: str) -> int:

@@ -406,6 +406,15 @@ class GustEnvConfig:
         energy of each degree of freedom, ``(K_h h^2 + m h_dot^2)`` and ``(K_alpha alpha^2 +
         I_alpha alpha_dot^2)``, each weighted as its load (the inertial coupling ``S_alpha
         h_dot alpha_dot`` is not priced) [-]. Needs a structure if > 0.
+    reduction_tolerance : float or None, optional
+        With a structure and ``fidelity="rom"``: the coupled ROM (sampled at the control
+        period) is reduced by balanced truncation to the smallest order whose error bound is at
+        most this, in units of each output's H2 norm (its RMS response to unit white noise),
+        its unstable part kept exactly (:meth:`gustenv.aeroelastic.rom.CoupledModel.reduced`);
+        in (0, 0.01], default 1e-4, 20 times below the aerodynamic ROM's own error target
+        (2e-3). None: the unreduced coupled ROM (95 to 207 states; the reduced one has about
+        60 % of them, and the vector env steps about twice as fast). Unused without a
+        structure [-].
     accelerometers : tuple of float, optional
         Chord stations ``x/c`` of the vertical accelerometers in the observation with a
         structure, 1 to 4 entries in [0, 1] [-].
@@ -460,6 +469,7 @@ class GustEnvConfig:
     reward_bending: float = 1.0
     reward_torsion: float = 1.0
     reward_kinetic: float = 0.0
+    reduction_tolerance: float | None = 1e-4
     accelerometers: tuple[float, ...] = (0.1, 0.9)
     max_plunge: float | None = None
     max_pitch_deg: float | None = None
@@ -544,6 +554,14 @@ class GustEnvConfig:
         self._check_structure()
         if self.cl_limit is not None:
             s(self, "cl_limit", _positive("cl_limit", self.cl_limit, ""))
+        if self.reduction_tolerance is not None:
+            s(
+                self,
+                "reduction_tolerance",
+                _in_range(
+                    "reduction_tolerance", self.reduction_tolerance, 0.0, 0.01, "-", open_low=True
+                ),
+            )
         if not isinstance(self.air_data, (bool, np.bool_)):
             raise _fail("air_data", "a bool", self.air_data)
         s(self, "air_data", bool(self.air_data))

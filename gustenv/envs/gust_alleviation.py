@@ -659,6 +659,8 @@ class GustAlleviationEnv(gym.Env[np.ndarray, np.ndarray]):
         terms = {"cl": 0.0, "cm": 0.0, "effort": 0.0, "rate": 0.0}
         if self._struct is not None:
             terms.update(bending=0.0, torsion=0.0)
+            if self.config.reward_kinetic > 0.0:
+                terms["kinetic"] = 0.0
         terms = {**terms, "termination": 0.0}
         info = self._info_rom(terms) if self._rom else self._info(terms)
         if self.render_mode == "human":

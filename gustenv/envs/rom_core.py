@@ -99,7 +99,8 @@ def plant_model(config: GustEnvConfig, aero=None):
     -------
     gustenv.rom.ReducedOrderModel or gustenv.aeroelastic.rom.CoupledModel
         Sampled at the control period; ``matrices``, ``input_slice(channel)`` and ``outputs``
-        (names) are what the core uses.
+        (names) are what the core uses. The coupled model is reduced by balanced truncation
+        unless ``config.reduction_tolerance`` is None.
     """
     from gustenv.rom import load
 
@@ -109,7 +110,10 @@ def plant_model(config: GustEnvConfig, aero=None):
         return aero
     from gustenv.aeroelastic.rom import coupled_rom
 
-    return coupled_rom(config.section, aero, config.speed_index).lifted(config.control_period)
+    model = coupled_rom(config.section, aero, config.speed_index).lifted(config.control_period)
+    if config.reduction_tolerance is not None:
+        model = model.reduced(config.reduction_tolerance)
+    return model
 
 
 class RomCore:

@@ -203,6 +203,8 @@ class GustAlleviationVectorEnv(VectorEnv):
         names = ["cl", "cm", "effort", "rate"]
         if self.core.structure is not None:
             names += ["bending", "torsion"]
+            if self.config.reward_kinetic > 0.0:
+                names.append("kinetic")
         zero = {k: np.zeros(self.num_envs) for k in names + ["termination"]}
         obs = self.core.observations(self._rngs, rows=mask)
         if self._obs is not None:

@@ -134,10 +134,13 @@ def cases() -> list[dict[str, Any]]:
                     # the camber section's ROM is identified for this test only (about 10 s)
                     "slow": actuator == "camber",
                     "id": ELASTIC_ID,
+                    # the unreduced coupled ROM of the recording (reduction_tolerance, on by
+                    # default since, is checked against it in tests/envs/test_reduced_rom.py)
                     "kwargs": {
                         "actuator": actuator,
                         "observation_noise": noise,
                         "episode_steps": 80,
+                        "reduction_tolerance": None,
                     },
                     "episodes": [
                         ({"seed": 21}, "uniform", 80),
@@ -150,9 +153,16 @@ def cases() -> list[dict[str, Any]]:
         {
             "name": "rom-flutter-limits",
             "id": FLUTTER_ID,
-            # recorded before the preset priced the kinetic energy (reward_kinetic = 1 since):
-            # the stepping is what this case checks, with the reward of its recording
-            "kwargs": {"max_plunge": 0.002, "max_pitch_deg": 0.2, "n_taps": 2, "reward_kinetic": 0.0},
+            # recorded before the preset priced the kinetic energy (reward_kinetic = 1 since)
+            # and before the coupled ROM was reduced (reduction_tolerance): the stepping is
+            # what this case checks, with the reward and the model of its recording
+            "kwargs": {
+                "max_plunge": 0.002,
+                "max_pitch_deg": 0.2,
+                "n_taps": 2,
+                "reward_kinetic": 0.0,
+                "reduction_tolerance": None,
+            },
             "episodes": [({"seed": 1}, "limits", 2000), ({}, "bang", 300)],
         }
     )

@@ -99,12 +99,15 @@ def test_the_kinetic_term_is_in_the_reward_of_both_fidelities(fidelity):
         FLUTTER_ID, fidelity=fidelity, episode_duration=None, episode_steps=40, reward_kinetic=2.0
     )
     cfg = env.unwrapped.config
-    env.reset(seed=3)
+    _, info = env.reset(seed=3)
+    keys = list(info["reward_terms"])  # the reset's terms: the same keys as every step's
+    assert "kinetic" in keys
     rng = np.random.default_rng(1)
     seen = 0.0
     for _ in range(40):
         _, reward, terminated, truncated, info = env.step(rng.uniform(-1, 1, 1).astype(np.float32))
         terms = info["reward_terms"]
+        assert list(terms) == keys
         assert terms["kinetic"] == pytest.approx(_expected_kinetic(cfg, info), rel=1e-12, abs=0)
         assert reward == pytest.approx(sum(terms.values()), rel=1e-12, abs=1e-15)
         seen = min(seen, terms["kinetic"])
@@ -126,8 +129,9 @@ def test_the_vector_env_of_one_is_the_single_env_with_the_kinetic_term():
     cfg = flutter_suppression_config(**short)
     single = GustAlleviationEnv(cfg)
     vector = gym.make_vec(FLUTTER_ID, num_envs=1, vectorization_mode="vector_entry_point", **short)
-    single.reset(seed=9)
-    vector.reset(seed=9)
+    _, i1 = single.reset(seed=9)
+    _, i2 = vector.reset(seed=9)
+    assert "kinetic" in i1["reward_terms"] and "kinetic" in i2["reward_terms"]
     rng = np.random.default_rng(0)
     for _ in range(100):
         a = rng.uniform(-1, 1, size=1).astype(np.float32)

@@ -30,8 +30,10 @@ CASES = (
     ("rigid-camber", "rigid", {"actuator": "camber", "observation_noise": 0.02}),
     ("rigid-pitch", "rigid", {"actuator": "pitch", "n_panels": 20, "n_taps": 3}),
     ("rigid-flap+pitch", "rigid", {"actuator": "flap+pitch", "scenario_set": "validation"}),
-    ("elastic-flap", "elastic", {"actuator": "flap", "observation_noise": 0.02}),
-    ("elastic-camber", "elastic", {"actuator": "camber"}),
+    # the unreduced coupled ROM of the recording (reduction_tolerance: tests/envs/test_reduced_rom.py)
+    ("elastic-flap", "elastic", {"actuator": "flap", "observation_noise": 0.02,
+                                 "reduction_tolerance": None}),
+    ("elastic-camber", "elastic", {"actuator": "camber", "reduction_tolerance": None}),
 )
 EPISODE_STEPS = 9
 N_STEPS = 40
