@@ -17,6 +17,7 @@ behind them: another plant (e.g. an elastic section) provides the same attribute
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -90,7 +91,14 @@ class Plant:
         The env configuration.
     model : optional
         Its model, :func:`~gustenv.envs.rom_core.plant_model` of ``config`` by default (from
-        the cache, identified if needed).
+        the cache, identified if needed). With a structure the default is the **unreduced**
+        coupled ROM (``reduction_tolerance=None``), not the reduced one the envs step: the
+        designs regularise in the model's coordinates (``1e-8 I`` in the Kalman filter's
+        process noise, ``1e-12 I`` in the LQ weights), so on the reduced model's other
+        coordinates the LQG would change by more than the reduction changes the plant
+        (measured: 0.15 % of J on ``flutter-suppression``, against trajectories within
+        3.5e-6 of the peaks for the same commands). The oracle poses its QP on the env's own,
+        reduced model.
 
     Attributes
     ----------
@@ -144,7 +152,14 @@ class Plant:
         from gustenv.envs.rom_core import SURFACE_CHANNELS, observation_count, plant_model
 
         self.config = config
-        self.model = model if model is not None else plant_model(config)
+        if model is None:
+            if config.structure is not None and config.reduction_tolerance is not None:
+                # the unreduced coupled ROM (class docstring, "model")
+                config_full = dataclasses.replace(config, reduction_tolerance=None)
+                model = plant_model(config_full)
+            else:
+                model = plant_model(config)
+        self.model = model
         a, b, c, d = self.model.matrices
         # output rows: measured (c_l, c_m) and loads (see the class docstring)
         meas = np.zeros((2, c.shape[0]))

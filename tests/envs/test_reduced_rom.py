@@ -81,3 +81,19 @@ def test_the_env_on_the_reduced_model_flies_the_unreduced_ones_trajectories(pres
 def test_a_bad_reduction_tolerance_is_refused(value):
     with pytest.raises(ValueError, match="reduction_tolerance"):
         aeroelastic_config(reduction_tolerance=value)
+
+
+def test_the_classical_designs_use_the_unreduced_model_and_the_oracle_the_envs():
+    # the designs regularise in the model's coordinates: they are made on the unreduced model
+    # (the same designs as before the reduction); the oracle's QP is posed on the env's model
+    from gustenv.control.oracle import EpisodeQP
+    from gustenv.control.plant import Plant
+    from gustenv.gusts import OneMinusCosineGust
+
+    config = aeroelastic_config(episode_steps=20)
+    full = plant_model(GustEnvConfig.resolve(config, {"reduction_tolerance": None}))
+    plant = Plant(config)
+    assert plant.model.reduction is None and plant.nx == full.system.A.shape[0]
+    gust = OneMinusCosineGust(gradient=20.0, amplitude=5.0, onset=10.0)
+    qp = EpisodeQP(config, gust)
+    assert qp.A.shape[0] == plant_model(config).reduction.reduced_order < plant.nx
