@@ -23,6 +23,7 @@ one aerodynamic ROM serves every speed index: only the structure changes.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -187,16 +188,8 @@ class CoupledModel:
         from gustenv.rom.reduction import balanced_truncation
 
         a_r, b_r, c_r, d_r, info = balanced_truncation(*self.matrices, tolerance)
-        return CoupledModel(
-            system=ss.dlti(a_r, b_r, c_r, d_r, dt=self.system.dt),
-            section=self.section,
-            speed_index=self.speed_index,
-            aero=self.aero,
-            outputs=self.outputs,
-            channels=self.channels,
-            steps_per_sample=self.steps_per_sample,
-            reduction=info,
-        )
+        system = ss.dlti(a_r, b_r, c_r, d_r, dt=self.system.dt)
+        return dataclasses.replace(self, system=system, reduction=info)
 
     def output_index(self, name: str) -> int:
         """Row of an output."""

@@ -353,19 +353,9 @@ class EpisodeQP:
                 cfg.reward_bending / CL_SCALE**2,
             )
             add("torsion", e[ial] * view.torsion_coefficient, cfg.reward_torsion / CM_SCALE**2)
-            # the kinetic term: h_dot = xi' b U / c, alpha_dot = alpha' U / c (StructureView)
-            w_kin = cfg.reward_kinetic
-            add(
-                "kinetic_plunge",
-                e[outputs.index("xi_rate")]
-                * (view.plunge_kinetic_coefficient * view.semichord * view.rate_scale),
-                w_kin / CL_SCALE**2,
-            )
-            add(
-                "kinetic_pitch",
-                e[outputs.index("alpha_rate")] * (view.pitch_kinetic_coefficient * view.rate_scale),
-                w_kin / CM_SCALE**2,
-            )
+            kinetic = view.kinetic_rows(outputs)  # the reward's kinetic term
+            add("kinetic_plunge", kinetic[0], cfg.reward_kinetic / CL_SCALE**2)
+            add("kinetic_pitch", kinetic[1], cfg.reward_kinetic / CM_SCALE**2)
             if view.max_plunge is not None:
                 limit_rows.append((e[ixi] * view.semichord, view.max_plunge))
             if view.max_pitch is not None:

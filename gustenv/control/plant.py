@@ -179,14 +179,7 @@ class Plant:
             loads = np.zeros((2, c.shape[0]))
             loads[0, outputs.index("xi")] = -view.bending_coefficient * view.semichord
             loads[1, outputs.index("alpha")] = view.torsion_coefficient
-            # h_dot = xi' b U / c [m/s], alpha_dot = alpha' U / c [rad/s] (primes per chord)
-            kinetic = np.zeros((2, c.shape[0]))
-            kinetic[0, outputs.index("xi_rate")] = (
-                view.plunge_kinetic_coefficient * view.semichord * view.rate_scale
-            )
-            kinetic[1, outputs.index("alpha_rate")] = (
-                view.pitch_kinetic_coefficient * view.rate_scale
-            )
+            kinetic = view.kinetic_rows(outputs)
             # the plunge strain h / (PLUNGE_SCALE b), second to last entry of the observation
             load_index = observation_count(config) - 2
             load_scale = -view.bending_coefficient * PLUNGE_SCALE * view.semichord

@@ -141,6 +141,29 @@ class StructureView:
             self.pitch_kinetic_coefficient * quantities["pitch_rate"],
         )
 
+    def kinetic_rows(self, outputs: Sequence[str]) -> np.ndarray:
+        """The kinetic load coefficients as rows on a model's outputs ``y``: ``rows @ y`` is
+        :meth:`kinetic_loads` from the outputs ``xi_rate`` and ``alpha_rate`` (``h_dot = xi' b
+        U / c`` [m/s], ``alpha_dot = alpha' U / c`` [rad/s], primes per chord travelled).
+
+        Parameters
+        ----------
+        outputs : sequence of str
+            The model's output names (with ``"xi_rate"`` and ``"alpha_rate"``).
+
+        Returns
+        -------
+        numpy.ndarray
+            ``(2, len(outputs))``: plunge, then pitch.
+        """
+        outputs = tuple(outputs)
+        rows = np.zeros((2, len(outputs)))
+        rows[0, outputs.index("xi_rate")] = (
+            self.plunge_kinetic_coefficient * self.semichord * self.rate_scale
+        )
+        rows[1, outputs.index("alpha_rate")] = self.pitch_kinetic_coefficient * self.rate_scale
+        return rows
+
     def scalars(
         self, state: Sequence[float], acceleration: Sequence[float]
     ) -> dict[str, float | list[float]]:
